@@ -1,0 +1,2 @@
+// The calib library starts empty; see calib/CMakeLists.txt.
+namespace starsim::calib {}

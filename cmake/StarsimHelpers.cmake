@@ -1,0 +1,42 @@
+# Helpers shared by every folder: one library per top folder, one warnings target.
+
+add_library(starsim_warnings INTERFACE)
+target_compile_options(starsim_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+if(STARSIM_WERROR)
+  target_compile_options(starsim_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+endif()
+if(STARSIM_ENABLE_ASAN)
+  target_compile_options(starsim_warnings INTERFACE -fsanitize=address -fno-omit-frame-pointer)
+  target_link_options(starsim_warnings INTERFACE -fsanitize=address)
+endif()
+if(STARSIM_ENABLE_UBSAN)
+  target_compile_options(starsim_warnings INTERFACE -fsanitize=undefined -fno-sanitize-recover=all)
+  target_link_options(starsim_warnings INTERFACE -fsanitize=undefined)
+endif()
+
+# starsim_add_library(NAME SRCS ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# Creates starsim_NAME with the alias starsim::NAME; includes are root-relative.
+function(starsim_add_library name)
+  cmake_parse_arguments(ARG "" "" "SRCS;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(starsim_${name} STATIC ${ARG_SRCS})
+  add_library(starsim::${name} ALIAS starsim_${name})
+  target_include_directories(starsim_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(starsim_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} starsim_warnings)
+endfunction()
+
+# starsim_add_test(NAME SRCS ... DEPS ... [LABEL unit|e2e|peer])
+# Registers the CTest name <folder>/<NAME>, e.g. optics/camera_test.
+function(starsim_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SRCS;DEPS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  set(target ${folder}_${name})
+  add_executable(${target} ${ARG_SRCS})
+  target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main starsim_warnings)
+  add_test(NAME ${folder}/${name} COMMAND ${target})
+  set_tests_properties(${folder}/${name} PROPERTIES LABELS ${ARG_LABEL}
+    ENVIRONMENT "STARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};STARSIM_BINARY=$<TARGET_FILE:starsim>")
+endfunction()

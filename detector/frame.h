@@ -1,0 +1,56 @@
+// The frame: the one currency between scene and calibration (detector/frame.h).
+//
+// A frame is raw digital numbers on the detector grid plus the metadata a
+// calibration needs (exposure, gain, temperature, Bayer phase, geometry). It
+// is the same type whether it came from the simulator or from a V4L2 camera;
+// calibration code never asks which. Synthetic frames carry their truth
+// beside them (sim/truth.h), never inside.
+//
+// A frame may be a window (region of interest) of the sensor: origin_x_px /
+// origin_y_px give its top-left pixel on the full sensor grid, so the Bayer
+// colour of local pixel (x, y) is ChannelAt(bayer, origin_x_px + x,
+// origin_y_px + y).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "core/image.h"
+#include "detector/bayer.h"
+
+namespace starsim::detector {
+
+struct FrameMetadata {
+  std::string source = "synthetic";  // "synthetic" or the capture device, e.g. "v4l2:/dev/video0"
+  std::string camera_model;          // free text, e.g. "thesis prototype (MT9P031-class)"
+  int64_t frame_index = 0;
+  std::string timestamp_utc;          // ISO 8601, empty if unknown
+  double exposure_s = 0.0;
+  double gain_dn_per_e = 1.0;         // system gain K_sys (EMVA 1288 "K")
+  double black_level_dn = 0.0;        // offset added before quantisation
+  double temperature_c = 20.0;        // sensor temperature
+  int adc_bits = 12;
+  BayerPattern bayer = BayerPattern::kGRBG;
+  double pitch_x_m = 2.2e-6;
+  double pitch_y_m = 2.2e-6;
+  int sensor_width_px = 0;            // full sensor size
+  int sensor_height_px = 0;
+  int origin_x_px = 0;                // window origin on the full sensor
+  int origin_y_px = 0;
+  std::map<std::string, std::string> extra;  // device controls, scenario hash, ...
+};
+
+struct Frame {
+  Image<uint16_t> dn;  // raw digital numbers, row-major
+  FrameMetadata meta;
+
+  int width() const { return dn.width; }
+  int height() const { return dn.height; }
+  int MaxDn() const { return (1 << meta.adc_bits) - 1; }
+  Channel ChannelOf(int x, int y) const {
+    return ChannelAt(meta.bayer, meta.origin_x_px + x, meta.origin_y_px + y);
+  }
+};
+
+}  // namespace starsim::detector

@@ -1,0 +1,15 @@
+# Embed the default scenario text into the binary.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/default_sky.yaml STARSIM_DEFAULT_SCENARIO_TEXT)
+configure_file(embedded_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cc @ONLY)
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/scenarios/version.h @ONLY)
+
+starsim_add_library(scenarios
+  SRCS scenario.cc run_sky.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cc
+  PUBLIC_DEPS starsim::sim starsim::detector starsim::optics starsim::core yaml-cpp
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_include_directories(starsim_scenarios PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+
+# The starsim command links every library, so it lives at the top of the
+# dependency chain (here), not in sim/.
+add_executable(starsim starsim_main.cc)
+target_link_libraries(starsim PRIVATE starsim::scenarios CLI11::CLI11 starsim_warnings)

@@ -1,0 +1,6 @@
+add_subdirectory(core)
+add_subdirectory(optics)
+add_subdirectory(detector)
+add_subdirectory(sim)
+add_subdirectory(scenarios)
+add_subdirectory(peer)

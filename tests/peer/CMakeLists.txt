@@ -1,0 +1,1 @@
+# Peer tests (astrometry.net, source-extractor) are added with the renderer.
