@@ -1,1 +1,39 @@
-# placeholder
+# The embedded default scenario: the thesis prototype camera (Dzamba 2009,
+# section 1.2) looking at Orion. `starsim render` with no arguments renders it.
+# Every key is documented in docs/scenario.md.
+kind: sky
+seed: 20091
+frames: 1
+catalog:
+  source: embedded          # the Hipparcos V <= 8 catalog built into starsim
+  mag_limit: 8.0
+attitude:
+  ra_deg: 83.8              # Orion: between the belt and the sword
+  dec_deg: -1.0
+  roll_deg: 180.0           # image +y (down the rows) points south: north up, east left
+exposure_s: 1.0             # long enough for SNR > 50 on V <~ 3.5 stars
+sky_background_vmag_per_arcsec2: 22.0   # dark sky, zodiacal-light level
+camera:
+  width_px: 2592
+  height_px: 1944
+  pitch_um: 2.2
+  focal_length_mm: 12.0
+  aperture_mm: 6.0          # F/2.0
+  transmission: 0.85
+  distortion:
+    model: none
+psf:
+  model: gaussian
+  defocus_um: 20.0          # the thesis defocuses: sigma ~ 1.2 px, a star covers ~5x5 pixels
+detector:
+  bayer: GRBG
+  adc_bits: 12
+  gain_dn_per_e: 0.5
+  full_well_e: 8000
+  black_level_dn: 100
+  read_noise_e: 5.0
+  dark_current_e_per_s: 12.0
+  temperature_c: 20.0
+output:
+  prefix: frame
+  formats: [fits, exr, png16, preview, truth]

@@ -1,1 +1,131 @@
-// placeholder
+#include "sim/sky_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.h"
+#include "optics/spectrum.h"
+
+namespace starsim::sim {
+namespace {
+
+constexpr double kArcsecPerRad = 180.0 / M_PI * 3600.0;
+constexpr double kSolarBv = 0.65;
+
+double PupilAreaM2(const optics::Camera& camera) {
+  const double r = 0.5 * camera.params().aperture_diameter_m;
+  return M_PI * r * r;
+}
+
+}  // namespace
+
+SkyRenderer::SkyRenderer(const Catalog& catalog, const StarIndex& index, const optics::Camera& camera,
+                         const optics::Psf& psf, const detector::DetectorModel& detector)
+    : catalog_(catalog), index_(index), camera_(camera), psf_(psf), detector_(detector) {}
+
+std::vector<StarTruth> SkyRenderer::ProjectStars(const SkyScene& scene, double margin_px) const {
+  const Eigen::Matrix3d& R = scene.attitude.R_sensor_from_icrs();
+  const Eigen::Vector3d boresight = scene.attitude.boresight_icrs();
+  const double cone_rad = camera_.BoundingConeHalfAngleRad(margin_px) + 1e-3;
+  const double pupil_m2 = PupilAreaM2(camera_);
+  const auto& qe = detector_.params().qe;
+  std::vector<StarTruth> out;
+  for (int i : index_.QueryCone(boresight, cone_rad, scene.render_mag_limit)) {
+    const Star& star = catalog_.stars[i];
+    const auto p = camera_.PixelFromSensorDirection(R * star.u_icrs);
+    if (!p || !camera_.InsideDetector(*p, margin_px)) continue;
+    StarTruth t;
+    t.star_index = i;
+    t.x_px = p->x();
+    t.y_px = p->y();
+    const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(star.v_mag, star.b_v),
+                                                     qe, pupil_m2, camera_.params().optics_transmission);
+    for (int c = 0; c < 3; ++c) t.expected_e[c] = rate[c] * scene.exposure_s;
+    out.push_back(t);
+  }
+  std::stable_sort(out.begin(), out.end(), [&](const StarTruth& a, const StarTruth& b) {
+    return catalog_.stars[a.star_index].v_mag < catalog_.stars[b.star_index].v_mag;
+  });
+  return out;
+}
+
+SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request) const {
+  const int sensor_w = camera_.params().width_px, sensor_h = camera_.params().height_px;
+  Window win = request.window;
+  if (win.width_px == 0 || win.height_px == 0) win = {0, 0, sensor_w, sensor_h};
+  STARSIM_CHECK(win.x0_px >= 0 && win.y0_px >= 0 && win.x0_px + win.width_px <= sensor_w &&
+                win.y0_px + win.height_px <= sensor_h);
+  const detector::BayerPattern bayer = detector_.params().bayer;
+
+  SkyFrame out;
+  out.expected_star_e = Image<float>(win.width_px, win.height_px, 0.0f);
+  // Stars whose stamps can touch the detector are rendered; those whose
+  // centres are on it are listed in the truth.
+  const double margin_px = psf_.SupportRadiusPx() + 1.0;
+  const std::vector<StarTruth> candidates = ProjectStars(scene, margin_px);
+  for (const StarTruth& t : candidates) {
+    double enclosed[3] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c) {
+      // Skip channels with no light; mono sensors use the green channel only.
+      if (t.expected_e[c] <= 0.0) continue;
+      if (bayer == detector::BayerPattern::kMono && c != 1) continue;
+      const optics::PsfStamp stamp = psf_.Render(t.x_px, t.y_px, c);
+      for (int j = 0; j < stamp.height; ++j) {
+        const int y = stamp.y0 + j;
+        if (y < 0 || y >= sensor_h) continue;
+        for (int i = 0; i < stamp.width; ++i) {
+          const int x = stamp.x0 + i;
+          if (x < 0 || x >= sensor_w) continue;
+          const double f = stamp.fraction[static_cast<size_t>(j) * stamp.width + i];
+          enclosed[c] += f;
+          if (static_cast<int>(detector::ChannelAt(bayer, x, y)) != c) continue;
+          if (x < win.x0_px || y < win.y0_px || x >= win.x0_px + win.width_px ||
+              y >= win.y0_px + win.height_px)
+            continue;
+          out.expected_star_e.at(x - win.x0_px, y - win.y0_px) += static_cast<float>(f * t.expected_e[c]);
+        }
+      }
+    }
+    if (camera_.InsideDetector({t.x_px, t.y_px})) {
+      StarTruth listed = t;
+      listed.enclosed_fraction = enclosed[1];
+      out.stars.push_back(listed);
+    }
+  }
+
+  // Sky background: a V = μ source per arcsec², times the pixel's solid angle.
+  if (std::isfinite(scene.sky_background_vmag_per_arcsec2)) {
+    const double pixel_arcsec2 = std::pow(camera_.params().pitch_m / camera_.params().focal_length_m * kArcsecPerRad, 2);
+    const double vmag_per_px = scene.sky_background_vmag_per_arcsec2 - 2.5 * std::log10(pixel_arcsec2);
+    const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(vmag_per_px, kSolarBv),
+                                                     detector_.params().qe, PupilAreaM2(camera_),
+                                                     camera_.params().optics_transmission);
+    for (int c = 0; c < 3; ++c) out.sky_e_per_px[c] = rate[c] * scene.exposure_s;
+  }
+  const double dark_e = detector_.DarkElectrons(scene.exposure_s);
+  Image<float> light_e = out.expected_star_e;
+  out.expected_e = Image<float>(win.width_px, win.height_px);
+  for (int y = 0; y < win.height_px; ++y) {
+    for (int x = 0; x < win.width_px; ++x) {
+      const int c = static_cast<int>(detector::ChannelAt(bayer, x + win.x0_px, y + win.y0_px));
+      light_e.at(x, y) += static_cast<float>(out.sky_e_per_px[c]);
+      out.expected_e.at(x, y) = light_e.at(x, y) + static_cast<float>(dark_e);
+    }
+  }
+
+  detector::ExposureRequest exposure;
+  exposure.exposure_s = scene.exposure_s;
+  exposure.seed = request.seed;
+  exposure.trial = request.trial;
+  exposure.frame = request.frame;
+  exposure.sensor_width_px = sensor_w;
+  exposure.sensor_height_px = sensor_h;
+  exposure.origin_x_px = win.x0_px;
+  exposure.origin_y_px = win.y0_px;
+  exposure.threads = request.threads;
+  out.frame = detector_.Expose(light_e, exposure);
+  out.frame.meta.pitch_x_m = out.frame.meta.pitch_y_m = camera_.params().pitch_m;
+  return out;
+}
+
+}  // namespace starsim::sim

@@ -1,0 +1,58 @@
+// Runs a sky scenario end to end and writes its files (scenarios/run_sky.h).
+//
+// Per frame N (zero-padded, e.g. frame_0000):
+//   <prefix>_NNNN.fits         raw mosaic, 16-bit, WCS (TAN or TAN-SIP)
+//   <prefix>_NNNN.exr          dn (UINT) + expected_e, expected_star_e (FLOAT), metadata attributes
+//   <prefix>_NNNN.png          raw mosaic, 16-bit greyscale
+//   <prefix>_NNNN_preview.png  8-bit stretched preview, stars marked
+//   <prefix>_NNNN_truth.csv    one row per star on the detector (sim/truth_io.h)
+//   <prefix>_NNNN_truth.json   attitude, camera, detector, seed, hash, version, epoch
+// Every file is written to a temporary name and renamed when complete.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "scenarios/scenario.h"
+#include "sim/catalog.h"
+#include "sim/sky_renderer.h"
+#include "sim/star_index.h"
+
+namespace starsim::scenarios {
+
+// Everything built once from a scenario and shared by its frames.
+class SkyPipeline {
+ public:
+  explicit SkyPipeline(const SkyScenario& scenario);
+
+  sim::SkyFrame RenderFrame(uint64_t frame_index) const;
+  void WriteFrame(const sim::SkyFrame& frame, const std::filesystem::path& out_dir) const;
+
+  const sim::Catalog& catalog() const { return catalog_; }
+  const optics::Camera& camera() const { return camera_; }
+  const SkyScenario& scenario() const { return scenario_; }
+  sim::SkyScene scene() const { return scene_; }
+
+ private:
+  SkyScenario scenario_;
+  sim::Catalog catalog_;
+  std::unique_ptr<sim::StarIndex> index_;
+  optics::Camera camera_;
+  std::unique_ptr<optics::Psf> psf_;
+  detector::DetectorModel detector_;
+  std::unique_ptr<sim::SkyRenderer> renderer_;
+  sim::SkyScene scene_;
+};
+
+struct RunSummary {
+  int frames_written = 0;
+  double seconds = 0.0;
+};
+
+// Renders and writes every frame of the scenario into out_dir.
+RunSummary RunSkyScenario(const SkyScenario& scenario, const std::filesystem::path& out_dir,
+                          const std::function<void(int done, int total)>& progress);
+
+}  // namespace starsim::scenarios

@@ -1,0 +1,90 @@
+// The sky renderer: catalog → attitude → lens → detector (sim/sky_renderer.h).
+//
+// For every catalog star in the camera's field:
+//   u_sensor = R_sensor_from_icrs u_icrs                  (sim/attitude.h)
+//   (x_px, y_px) = camera.PixelFromSensorDirection(u_sensor) (optics/camera.h)
+//   e_c = t · A_pupil τ ∫ n(λ) QE_c(λ) dλ per channel       (optics/spectrum.h)
+// and the PSF stamp (optics/psf.h) spreads e_c over the pixels, each pixel
+// taking the channel its Bayer filter passes. A uniform sky background in V
+// mag/arcsec² (solar colour) adds to every pixel. The detector model turns
+// the expected electrons into DN (detector/detector_model.h).
+//
+// A window (region of interest) renders only its pixels; they are bit-for-bit
+// the same pixels as in the whole frame, since the PSF stamps are evaluated on
+// the full-sensor grid and the random numbers are keyed by sensor pixel.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "core/image.h"
+#include "detector/detector_model.h"
+#include "detector/frame.h"
+#include "optics/camera.h"
+#include "optics/psf.h"
+#include "sim/attitude.h"
+#include "sim/catalog.h"
+#include "sim/star_index.h"
+
+namespace starsim::sim {
+
+struct SkyScene {
+  Attitude attitude = Attitude::FromRaDecRoll(0, 0, 0);
+  double exposure_s = 1.0;
+  double render_mag_limit = 99.0;  // stars fainter than this are neither rendered nor listed
+  // Sky background surface brightness, V mag per arcsec², solar colour;
+  // +inf for none.
+  double sky_background_vmag_per_arcsec2 = std::numeric_limits<double>::infinity();
+};
+
+struct Window {
+  int x0_px = 0, y0_px = 0, width_px = 0, height_px = 0;  // width 0 = whole sensor
+};
+
+struct RenderRequest {
+  uint64_t seed = 1;
+  uint64_t trial = 0;
+  uint64_t frame = 0;
+  int threads = 0;
+  Window window;
+};
+
+// The truth about one star whose image centre falls on the detector.
+struct StarTruth {
+  int star_index = 0;                  // into Catalog::stars
+  double x_px = 0, y_px = 0;           // continuous image coordinates, full sensor
+  std::array<double, 3> expected_e{};  // R, G, B: all of the star's electrons, as if every pixel had that filter
+  double enclosed_fraction = 0.0;      // of the stamp inside the detector
+};
+
+struct SkyFrame {
+  detector::Frame frame;
+  Image<float> expected_e;        // mean electrons per pixel: stars + sky + dark
+  Image<float> expected_star_e;   // mean electrons per pixel from stars alone
+  std::vector<StarTruth> stars;   // sorted by V magnitude, brightest first
+  std::array<double, 3> sky_e_per_px{};  // background electrons per pixel per channel
+};
+
+class SkyRenderer {
+ public:
+  SkyRenderer(const Catalog& catalog, const StarIndex& index, const optics::Camera& camera,
+              const optics::Psf& psf, const detector::DetectorModel& detector);
+
+  SkyFrame Render(const SkyScene& scene, const RenderRequest& request) const;
+
+  // Stars of the catalog whose image centres fall within margin_px of the
+  // detector, with their expected electrons (no pixels rendered).
+  std::vector<StarTruth> ProjectStars(const SkyScene& scene, double margin_px) const;
+
+ private:
+  const Catalog& catalog_;
+  const StarIndex& index_;
+  const optics::Camera& camera_;
+  const optics::Psf& psf_;
+  const detector::DetectorModel& detector_;
+};
+
+}  // namespace starsim::sim

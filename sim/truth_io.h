@@ -1,0 +1,27 @@
+// Truth files beside each synthetic frame (sim/truth_io.h).
+//
+// The truth CSV has '#' comment lines (read with pandas.read_csv(path,
+// comment='#')) stating the catalog, its epoch and the pixel convention, then
+// one row per star whose image centre lies on the detector, faint ones
+// included:
+//   hip,ra_deg,dec_deg,v_mag,b_v,x_px,y_px,expected_e_r,expected_e_g,expected_e_b
+// (the first column is named after the catalog's identifier: hip or hr).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/catalog.h"
+#include "sim/sky_renderer.h"
+
+namespace starsim::sim {
+
+std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>& stars,
+                           const std::vector<std::string>& extra_header_lines);
+
+void WriteTruthCsv(const std::filesystem::path& path, const Catalog& catalog,
+                   const std::vector<StarTruth>& stars,
+                   const std::vector<std::string>& extra_header_lines);
+
+}  // namespace starsim::sim
