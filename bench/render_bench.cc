@@ -1,1 +1,57 @@
-int main(){return 0;}
+// Render time of the default frame without I/O (DEVELOPERS.md: speed is
+// measured by benchmarks). Reports the whole render (star stamps + detector
+// noise chain) and the detector chain alone, on 1 and 2 threads.
+//
+//   build/bench/render_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include "scenarios/run_sky.h"
+#include "scenarios/scenario.h"
+
+namespace {
+
+using starsim::scenarios::DefaultSkyScenario;
+using starsim::scenarios::SkyPipeline;
+
+void BM_RenderDefaultFrame(benchmark::State& state) {
+  auto sc = DefaultSkyScenario();
+  sc.threads = static_cast<int>(state.range(0));
+  const SkyPipeline pipeline(sc);
+  uint64_t frame = 0;
+  for (auto _ : state) {
+    auto f = pipeline.RenderFrame(frame++);
+    benchmark::DoNotOptimize(f.frame.dn.data.data());
+  }
+  state.SetItemsProcessed(state.iterations() * sc.camera.width_px * sc.camera.height_px);
+}
+BENCHMARK(BM_RenderDefaultFrame)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CatalogLoadAndPipelineSetup(benchmark::State& state) {
+  const auto sc = DefaultSkyScenario();
+  for (auto _ : state) {
+    const SkyPipeline pipeline(sc);
+    benchmark::DoNotOptimize(&pipeline);
+  }
+}
+BENCHMARK(BM_CatalogLoadAndPipelineSetup)->Unit(benchmark::kMillisecond);
+
+void BM_DetectorChainOnly(benchmark::State& state) {
+  const auto sc = DefaultSkyScenario();
+  const starsim::detector::DetectorModel det(sc.detector);
+  const starsim::Image<float> light(sc.camera.width_px, sc.camera.height_px, 20.0f);
+  starsim::detector::ExposureRequest r;
+  r.exposure_s = 1.0;
+  r.sensor_width_px = sc.camera.width_px;
+  r.sensor_height_px = sc.camera.height_px;
+  r.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) {
+    auto f = det.Expose(light, r);
+    ++r.frame;
+    benchmark::DoNotOptimize(f.dn.data.data());
+  }
+}
+BENCHMARK(BM_DetectorChainOnly)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -34,24 +34,35 @@ namespace fs = std::filesystem;
 
 constexpr char kDnChannel[] = "dn";
 constexpr char kExtraPrefix[] = "extra.";
-constexpr int kZipLevel = 4;
+constexpr int kZipLevel = 1;  // see exr_io.h
 
 // Attributes written for the frame metadata.
 const std::set<std::string, std::less<>>& MetadataAttributes() {
   static const std::set<std::string, std::less<>> kNames = {
-      "SOURCE",  "INSTRUME", "DATE-OBS", "BAYERPAT", "EXPTIME",  "KSYS",     "EGAIN",
-      "BLACKLVL", "CCD-TEMP", "XPIXSZ",   "YPIXSZ",   "FRAMEIDX", "ADCBITS",  "XORGSUBF",
-      "YORGSUBF", "SENSWDTH", "SENSHGHT"};
+      "SOURCE",  "INSTRUME", "DATE-OBS", "BAYERPAT", "EXPTIME", "KSYS",
+      "EGAIN",   "BLACKLVL", "CCD-TEMP", "XPIXSZ",   "YPIXSZ",  "FRAMEIDX",
+      "ADCBITS", "XORGSUBF", "YORGSUBF", "SENSWDTH", "SENSHGHT"};
   return kNames;
 }
 
 // Attributes OpenEXR defines for single- and multi-part files.
 const std::set<std::string, std::less<>>& OpenExrAttributes() {
-  static const std::set<std::string, std::less<>> kNames = {
-      "channels",   "compression",        "dataWindow",   "displayWindow",
-      "lineOrder",  "pixelAspectRatio",   "screenWindowCenter", "screenWindowWidth",
-      "tiles",      "type",               "name",         "version",
-      "chunkCount", "maxSamplesPerPixel", "view",         "multiView"};
+  static const std::set<std::string, std::less<>> kNames = {"channels",
+                                                            "compression",
+                                                            "dataWindow",
+                                                            "displayWindow",
+                                                            "lineOrder",
+                                                            "pixelAspectRatio",
+                                                            "screenWindowCenter",
+                                                            "screenWindowWidth",
+                                                            "tiles",
+                                                            "type",
+                                                            "name",
+                                                            "version",
+                                                            "chunkCount",
+                                                            "maxSamplesPerPixel",
+                                                            "view",
+                                                            "multiView"};
   return kNames;
 }
 
@@ -70,24 +81,7 @@ std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_st
 void ValidateInputs(const std::string& file, const Frame& frame,
                     const std::vector<FloatLayer>& layers,
                     const std::map<std::string, std::string>& attributes) {
-  if (frame.width() <= 0 || frame.height() <= 0) {
-    throw InputError(file, "frame", "empty frame", SizeText(frame.width(), frame.height()),
-                     "width, height >= 1");
-  }
-  STARSIM_CHECK_EQ(frame.dn.data.size(), static_cast<size_t>(frame.dn.size()));
-  if (!(frame.meta.gain_dn_per_e > 0.0) || !std::isfinite(frame.meta.gain_dn_per_e)) {
-    throw InputError(file, "KSYS", "system gain must be positive and finite",
-                     FormatValue(frame.meta.gain_dn_per_e), "> 0 DN/e-");
-  }
-  for (auto [key, value] : {std::pair{"EXPTIME", frame.meta.exposure_s},
-                            std::pair{"BLACKLVL", frame.meta.black_level_dn},
-                            std::pair{"CCD-TEMP", frame.meta.temperature_c},
-                            std::pair{"XPIXSZ", frame.meta.pitch_x_m},
-                            std::pair{"YPIXSZ", frame.meta.pitch_y_m}}) {
-    if (!std::isfinite(value)) {
-      throw InputError(file, key, "metadata must be finite", FormatValue(value), "finite numbers");
-    }
-  }
+  ValidateFrameForFile(file, frame);
   std::set<std::string> names = {kDnChannel};
   for (const FloatLayer& layer : layers) {
     STARSIM_CHECK(layer.image != nullptr);
@@ -168,7 +162,8 @@ std::optional<double> FindDouble(const std::string& file, const Imf::Header& h,
   const auto* a = Find<Imf::DoubleAttribute>(file, h, name, "double");
   if (a == nullptr) return std::nullopt;
   const double v = a->value();
-  if (!std::isfinite(v) || v < min) throw InputError(file, name, "value out of range", FormatValue(v), accepted);
+  if (!std::isfinite(v) || v < min)
+    throw InputError(file, name, "value out of range", FormatValue(v), accepted);
   return v;
 }
 
@@ -212,20 +207,25 @@ FrameMetadata ReadMetadata(const std::string& file, const Imf::Header& h, int wi
   if (auto v = FindString(file, h, "DATE-OBS")) m.timestamp_utc = *v;
   if (auto v = FindDouble(file, h, "EXPTIME", 0.0, "finite, >= 0 s")) m.exposure_s = *v;
   if (auto v = FindDouble(file, h, "KSYS", kLowest, "> 0 DN/e-")) {
-    if (!(*v > 0)) throw InputError(file, "KSYS", "gain must be positive", FormatValue(*v), "> 0 DN/e-");
+    if (!(*v > 0))
+      throw InputError(file, "KSYS", "gain must be positive", FormatValue(*v), "> 0 DN/e-");
     m.gain_dn_per_e = *v;
   }
   if (auto v = FindDouble(file, h, "BLACKLVL", kLowest, "finite DN")) m.black_level_dn = *v;
-  if (auto v = FindDouble(file, h, "CCD-TEMP", -273.15, "finite, >= -273.15 C")) m.temperature_c = *v;
+  if (auto v = FindDouble(file, h, "CCD-TEMP", -273.15, "finite, >= -273.15 C"))
+    m.temperature_c = *v;
   if (auto v = FindInt(file, h, "ADCBITS", 1, 16)) m.adc_bits = *v;
   if (auto v = FindString(file, h, "BAYERPAT")) {
     std::optional<BayerPattern> p = ParseBayerPattern(*v);
-    if (!p) throw InputError(file, "BAYERPAT", "unknown CFA pattern", *v, "GRBG, RGGB, GBRG, BGGR, MONO");
+    if (!p)
+      throw InputError(file, "BAYERPAT", "unknown CFA pattern", *v, "GRBG, RGGB, GBRG, BGGR, MONO");
     m.bayer = *p;
   }
-  for (auto [name, pitch] : {std::pair{"XPIXSZ", &m.pitch_x_m}, std::pair{"YPIXSZ", &m.pitch_y_m}}) {
+  for (auto [name, pitch] :
+       {std::pair{"XPIXSZ", &m.pitch_x_m}, std::pair{"YPIXSZ", &m.pitch_y_m}}) {
     if (auto v = FindDouble(file, h, name, kLowest, "> 0 um")) {
-      if (!(*v > 0)) throw InputError(file, name, "pixel pitch must be positive", FormatValue(*v), "> 0 um");
+      if (!(*v > 0))
+        throw InputError(file, name, "pixel pitch must be positive", FormatValue(*v), "> 0 um");
       *pitch = *ParseFitsReal(FormatFitsReal(*v), -6);
     }
   }
@@ -264,7 +264,7 @@ void WriteExr(const fs::path& path, const Frame& frame, const std::vector<FloatL
     try {
       Imf::Header header(width, height);
       header.compression() = Imf::ZIP_COMPRESSION;
-      header.zipCompressionLevel() = getenv("ZL") ? atoi(getenv("ZL")) : kZipLevel; if (getenv("PIZ")) header.compression() = Imf::PIZ_COMPRESSION; if (getenv("ZIPS")) header.compression() = Imf::ZIPS_COMPRESSION; if (getenv("RLE")) header.compression() = Imf::RLE_COMPRESSION;
+      header.zipCompressionLevel() = kZipLevel;
       header.channels().insert(kDnChannel, Imf::Channel(Imf::UINT));
       for (const FloatLayer& layer : layers) {
         header.channels().insert(layer.name, Imf::Channel(Imf::FLOAT));

@@ -111,7 +111,11 @@ std::string CfitsioMessage(int status) {
   int count = 0;
   while (fits_read_errmsg(detail) && count < 4) {
     std::string_view line = Trim(detail);
-    if (!line.empty()) msg += std::string(count == 0 ? ": " : "; ") + std::string(line);
+    if (!line.empty()) {
+      // cfitsio splits "... of file:" and the file name over two messages.
+      const bool continues = !msg.empty() && msg.back() == ':';
+      msg += std::string(count == 0 ? ": " : continues ? " " : "; ") + std::string(line);
+    }
     ++count;
   }
   fits_clear_errmsg();
@@ -175,12 +179,11 @@ bool IsStandardKeyword(std::string_view key) {
 // Keywords WriteFits writes itself, and the structural ones.
 const std::set<std::string, std::less<>>& ReservedKeywords() {
   static const std::set<std::string, std::less<>> kReserved = {
-      "SIMPLE",   "BITPIX",   "NAXIS",    "NAXIS1",   "NAXIS2",   "NAXIS3",   "EXTEND",
-      "BZERO",    "BSCALE",   "BLANK",    "END",      "CONTINUE", "XTENSION", "PCOUNT",
-      "GCOUNT",   "BUNIT",    "ROWORDER", "SOURCE",   "INSTRUME", "FRAMEIDX", "DATE-OBS",
-      "EXPTIME",  "KSYS",     "EGAIN",    "BLACKLVL", "CCD-TEMP", "ADCBITS",  "BAYERPAT",
-      "XBAYROFF", "YBAYROFF", "XPIXSZ",   "YPIXSZ",   "XORGSUBF", "YORGSUBF", "SENSWDTH",
-      "SENSHGHT"};
+      "SIMPLE",   "BITPIX",   "NAXIS",    "NAXIS1",   "NAXIS2",   "NAXIS3",   "EXTEND", "BZERO",
+      "BSCALE",   "BLANK",    "END",      "CONTINUE", "XTENSION", "PCOUNT",   "GCOUNT", "BUNIT",
+      "ROWORDER", "SOURCE",   "INSTRUME", "FRAMEIDX", "DATE-OBS", "EXPTIME",  "KSYS",   "EGAIN",
+      "BLACKLVL", "CCD-TEMP", "ADCBITS",  "BAYERPAT", "XBAYROFF", "YBAYROFF", "XPIXSZ", "YPIXSZ",
+      "XORGSUBF", "YORGSUBF", "SENSWDTH", "SENSHGHT"};
   return kReserved;
 }
 
@@ -272,19 +275,6 @@ void ValidateExtraCards(const std::string& file, const std::vector<FitsCard>& ca
   }
 }
 
-void ValidateFrame(const std::string& file, const Frame& frame) {
-  if (frame.width() <= 0 || frame.height() <= 0) {
-    throw InputError(file, "frame", "empty frame",
-                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()),
-                     "width, height >= 1");
-  }
-  STARSIM_CHECK_EQ(frame.dn.data.size(), static_cast<size_t>(frame.dn.size()));
-  if (!(frame.meta.gain_dn_per_e > 0.0)) {
-    throw InputError(file, "KSYS", "system gain must be positive",
-                     FormatValue(frame.meta.gain_dn_per_e), "> 0 DN/e-");
-  }
-}
-
 std::string FitsDate(std::string timestamp) {
   if (!timestamp.empty() && timestamp.back() == 'Z') timestamp.pop_back();
   return timestamp;
@@ -303,13 +293,14 @@ void WriteHeader(HeaderWriter& h, const FrameMetadata& m) {
   h.String("SOURCE", m.source, "starsim frame source");
   if (!m.camera_model.empty()) h.String("INSTRUME", m.camera_model, "camera model");
   h.Int("FRAMEIDX", m.frame_index, "frame index");
-  if (!m.timestamp_utc.empty()) h.String("DATE-OBS", FitsDate(m.timestamp_utc), "[UTC] exposure start");
+  if (!m.timestamp_utc.empty())
+    h.String("DATE-OBS", FitsDate(m.timestamp_utc), "[UTC] exposure start");
   h.Real("EXPTIME", m.exposure_s, "[s] exposure time");
   h.Real("KSYS", m.gain_dn_per_e, "[DN/e-] system gain K (EMVA 1288); EGAIN = 1/K");
   h.Real("EGAIN", 1.0 / m.gain_dn_per_e, "[e-/ADU] electrons per DN");
   h.Real("BLACKLVL", m.black_level_dn, "[DN] black level (offset)");
   h.Real("CCD-TEMP", m.temperature_c, "[C] sensor temperature");
-  h.Int("ADCBITS", m.adc_bits, "ADC resolution [bits]");
+  h.Int("ADCBITS", m.adc_bits, "[bit] ADC resolution");
   if (m.bayer != BayerPattern::kMono) {
     h.String("BAYERPAT", std::string(BayerPatternName(m.bayer)), "CFA pattern of the full sensor");
     h.Int("XBAYROFF", m.origin_x_px & 1, "CFA x offset of pixel (1,1)");
@@ -330,8 +321,8 @@ void WriteHeader(HeaderWriter& h, const FrameMetadata& m) {
                        std::to_string(m.extra.size()), "<= 999");
     }
     if (key.empty() || key.find('=') != std::string::npos) {
-      throw InputError(h.file(), "meta.extra", "extra metadata key cannot be stored as key=value", key,
-                       "non-empty keys without '='");
+      throw InputError(h.file(), "meta.extra", "extra metadata key cannot be stored as key=value",
+                       key, "non-empty keys without '='");
     }
     h.String(keyword, key + "=" + value, "frame extra metadata key=value");
   }
@@ -428,8 +419,8 @@ constexpr int64_t kIntMax = std::numeric_limits<int>::max();
 BayerPattern ShiftPattern(BayerPattern p, int64_t dx, int64_t dy) {
   if (p == BayerPattern::kMono) return p;
   const int sx = static_cast<int>(dx & 1), sy = static_cast<int>(dy & 1);
-  for (BayerPattern q : {BayerPattern::kGRBG, BayerPattern::kRGGB, BayerPattern::kGBRG,
-                         BayerPattern::kBGGR}) {
+  for (BayerPattern q :
+       {BayerPattern::kGRBG, BayerPattern::kRGGB, BayerPattern::kGBRG, BayerPattern::kBGGR}) {
     bool same = true;
     for (int y = 0; y < 2; ++y) {
       for (int x = 0; x < 2; ++x) same = same && ChannelAt(q, x, y) == ChannelAt(p, x + sx, y + sy);
@@ -454,10 +445,12 @@ FrameMetadata ReadMetadata(HeaderReader& h, int width, int height) {
     m.exposure_s = *v;
   }
   if (auto v = h.Real("KSYS", "> 0 DN/e-")) {
-    if (!(*v > 0)) throw InputError(file, "KSYS", "gain must be positive", FormatValue(*v), "> 0 DN/e-");
+    if (!(*v > 0))
+      throw InputError(file, "KSYS", "gain must be positive", FormatValue(*v), "> 0 DN/e-");
     m.gain_dn_per_e = *v;
   } else if (auto e = h.Real("EGAIN", "> 0 e-/ADU")) {
-    if (!(*e > 0)) throw InputError(file, "EGAIN", "gain must be positive", FormatValue(*e), "> 0 e-/ADU");
+    if (!(*e > 0))
+      throw InputError(file, "EGAIN", "gain must be positive", FormatValue(*e), "> 0 e-/ADU");
     m.gain_dn_per_e = 1.0 / *e;
   }
   if (auto v = h.Real("BLACKLVL", "finite DN")) m.black_level_dn = *v;
@@ -470,13 +463,14 @@ FrameMetadata ReadMetadata(HeaderReader& h, int width, int height) {
   if (auto v = h.Int("ADCBITS", 1, 16)) m.adc_bits = static_cast<int>(*v);
   if (auto v = h.Int("XORGSUBF", 0, kIntMax)) m.origin_x_px = static_cast<int>(*v);
   if (auto v = h.Int("YORGSUBF", 0, kIntMax)) m.origin_y_px = static_cast<int>(*v);
-  m.sensor_width_px = static_cast<int>(
-      h.Int("SENSWDTH", 0, kIntMax).value_or(int64_t{m.origin_x_px} + width));
-  m.sensor_height_px = static_cast<int>(
-      h.Int("SENSHGHT", 0, kIntMax).value_or(int64_t{m.origin_y_px} + height));
+  m.sensor_width_px =
+      static_cast<int>(h.Int("SENSWDTH", 0, kIntMax).value_or(int64_t{m.origin_x_px} + width));
+  m.sensor_height_px =
+      static_cast<int>(h.Int("SENSHGHT", 0, kIntMax).value_or(int64_t{m.origin_y_px} + height));
   if (auto v = h.String("BAYERPAT")) {
     std::optional<BayerPattern> p = ParseBayerPattern(Trim(*v));
-    if (!p) throw InputError(file, "BAYERPAT", "unknown CFA pattern", *v, "GRBG, RGGB, GBRG, BGGR, MONO");
+    if (!p)
+      throw InputError(file, "BAYERPAT", "unknown CFA pattern", *v, "GRBG, RGGB, GBRG, BGGR, MONO");
     // Colour of local pixel (x, y) is BAYERPAT at (x + XBAYROFF, y + YBAYROFF);
     // ours is meta.bayer at (origin + x, origin + y).
     const int64_t xoff = h.Int("XBAYROFF", 0, kIntMax).value_or(0);
@@ -486,11 +480,15 @@ FrameMetadata ReadMetadata(HeaderReader& h, int width, int height) {
     m.bayer = BayerPattern::kMono;
   }
   if (auto v = h.Real("XPIXSZ", "> 0 um", -6)) {
-    if (!(*v > 0)) throw InputError(file, "XPIXSZ", "pixel pitch must be positive", FormatValue(*v * 1e6), "> 0 um");
+    if (!(*v > 0))
+      throw InputError(file, "XPIXSZ", "pixel pitch must be positive", FormatValue(*v * 1e6),
+                       "> 0 um");
     m.pitch_x_m = *v;
   }
   if (auto v = h.Real("YPIXSZ", "> 0 um", -6)) {
-    if (!(*v > 0)) throw InputError(file, "YPIXSZ", "pixel pitch must be positive", FormatValue(*v * 1e6), "> 0 um");
+    if (!(*v > 0))
+      throw InputError(file, "YPIXSZ", "pixel pitch must be positive", FormatValue(*v * 1e6),
+                       "> 0 um");
     m.pitch_y_m = *v;
   }
   for (int index = 1;; ++index) {
@@ -533,9 +531,37 @@ std::optional<double> ParseFitsReal(std::string_view text, int pow10) {
   return value;
 }
 
+void ValidateFrameForFile(const std::string& file, const Frame& frame) {
+  if (frame.width() <= 0 || frame.height() <= 0) {
+    throw InputError(file, "frame", "empty frame",
+                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()),
+                     "width, height >= 1");
+  }
+  STARSIM_CHECK_EQ(frame.dn.data.size(), static_cast<size_t>(frame.dn.size()));
+  const FrameMetadata& m = frame.meta;
+  auto require = [&](bool ok, const char* key, double value, const char* accepted) {
+    if (!ok)
+      throw InputError(file, key, "frame metadata out of range", FormatValue(value), accepted);
+  };
+  require(std::isfinite(m.exposure_s) && m.exposure_s >= 0, "EXPTIME", m.exposure_s,
+          "finite, >= 0 s");
+  require(std::isfinite(m.gain_dn_per_e) && m.gain_dn_per_e > 0, "KSYS", m.gain_dn_per_e,
+          "finite, > 0 DN/e-");
+  require(std::isfinite(m.black_level_dn), "BLACKLVL", m.black_level_dn, "finite DN");
+  require(std::isfinite(m.temperature_c) && m.temperature_c >= -273.15, "CCD-TEMP", m.temperature_c,
+          "finite, >= -273.15 C");
+  require(m.adc_bits >= 1 && m.adc_bits <= 16, "ADCBITS", m.adc_bits, "1..16");
+  require(std::isfinite(m.pitch_x_m) && m.pitch_x_m > 0, "XPIXSZ", m.pitch_x_m, "finite, > 0 m");
+  require(std::isfinite(m.pitch_y_m) && m.pitch_y_m > 0, "YPIXSZ", m.pitch_y_m, "finite, > 0 m");
+  require(m.origin_x_px >= 0, "XORGSUBF", m.origin_x_px, ">= 0 px");
+  require(m.origin_y_px >= 0, "YORGSUBF", m.origin_y_px, ">= 0 px");
+  require(m.sensor_width_px >= 0, "SENSWDTH", m.sensor_width_px, ">= 0 px");
+  require(m.sensor_height_px >= 0, "SENSHGHT", m.sensor_height_px, ">= 0 px");
+}
+
 void WriteFits(const fs::path& path, const Frame& frame, const std::vector<FitsCard>& extra_cards) {
   const std::string file = path.string();
-  ValidateFrame(file, frame);
+  ValidateFrameForFile(file, frame);
   ValidateExtraCards(file, extra_cards);
   WriteFileAtomically(path, [&](const fs::path& tmp) {
     FitsHandle handle;
@@ -569,7 +595,8 @@ Frame ReadFits(const fs::path& path) {
   fits_get_img_param(handle.get(), 3, &bitpix, &naxis, naxes, &status);
   ThrowIfFailed(status, file, "", "cannot read the primary image header");
   if (naxis != 2) {
-    throw InputError(file, "NAXIS", "the primary HDU is not a 2-D image", std::to_string(naxis), "2");
+    throw InputError(file, "NAXIS", "the primary HDU is not a 2-D image", std::to_string(naxis),
+                     "2");
   }
   if (bitpix < 0) {
     throw InputError(file, "BITPIX", "floating-point image; a raw frame holds integer DN",

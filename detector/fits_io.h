@@ -84,6 +84,13 @@ void WriteFits(const std::filesystem::path& path, const Frame& frame,
 // values outside 0..65535, or a keyword outside its accepted range.
 Frame ReadFits(const std::filesystem::path& path);
 
+// Checks that a frame can be written by WriteFits/WriteExr and read back: a
+// non-empty image and metadata in the ranges ReadFits/ReadExr accept
+// (exposure >= 0, gain > 0, ADC bits 1..16, pitch > 0, origin and sensor
+// size >= 0, finite reals, temperature >= -273.15 C). Throws InputError
+// naming file and the FITS keyword. Also used by exr_io.cc.
+void ValidateFrameForFile(const std::string& file, const Frame& frame);
+
 // FITS pixel coordinate of our continuous image coordinate (see above): the
 // centre of our pixel i, i + 0.5, is FITS pixel i + 1.
 inline double FitsPixelFromImage(double image_px) { return image_px + 0.5; }

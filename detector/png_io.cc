@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kZlibLevel = 1;  // fastest; DN images compress about as well at 1 as at 6
+constexpr int kZlibLevel = 1;  // fastest; noisy DN compress hardly better at higher levels
 constexpr uint8_t kMarkerRgb[3] = {0, 255, 0};
 
 // libpng reports errors by longjmp. The functions that call setjmp below are
@@ -68,10 +68,11 @@ bool WritePngC(std::FILE* fp, const PngWriteSpec* spec, PngError* error) {
   png_init_io(png, fp);
   png_set_IHDR(png, info, spec->width, spec->height, spec->bit_depth, spec->color_type,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_compression_level(png, getenv("PL") ? atoi(getenv("PL")) : kZlibLevel);
-  // Sub: one subtraction per byte, and on smooth sky images it halves the
-  // size at level 1 compared with no filter; adaptive filtering costs 5x.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, getenv("PF") ? atoi(getenv("PF")) : PNG_FILTER_SUB);
+  png_set_compression_level(png, kZlibLevel);
+  // No row filter: on a noisy 2592x1944 12-bit star frame (read and shot
+  // noise in the low bits) Sub and Up make the file 6-9 % larger, and
+  // adaptive filtering writes 1.8x slower and still 4 % larger.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
   png_write_info(png, info);
   if (spec->bit_depth == 16 && std::endian::native == std::endian::little) png_set_swap(png);
   for (uint32_t y = 0; y < spec->height; ++y) {
@@ -93,7 +94,8 @@ void WritePngFile(const fs::path& path, const PngWriteSpec& spec) {
     const bool ok = WritePngC(fp, &spec, &error);
     const bool io_error = std::ferror(fp) != 0;
     const bool close_failed = std::fclose(fp) != 0;
-    if (!ok) throw InputError(file, "", std::string("cannot write PNG file: libpng: ") + error.message);
+    if (!ok)
+      throw InputError(file, "", std::string("cannot write PNG file: libpng: ") + error.message);
     if (io_error || close_failed) throw InputError(file, "", "write failed (disk full?)");
   });
 }
@@ -187,7 +189,8 @@ int PercentileDn(const std::vector<int64_t>& histogram, int64_t n, double p) {
 
 void ValidateOptions(const std::string& file, const PreviewOptions& o) {
   auto require = [&](bool ok, const std::string& key, double value, const std::string& accepted) {
-    if (!ok) throw InputError(file, key, "preview option out of range", FormatValue(value), accepted);
+    if (!ok)
+      throw InputError(file, key, "preview option out of range", FormatValue(value), accepted);
   };
   require(std::isfinite(o.low_percentile) && o.low_percentile >= 0 && o.low_percentile <= 100,
           "low_percentile", o.low_percentile, "0..100");
@@ -212,8 +215,10 @@ void DrawCircle(const PreviewMarker& m, int width, int height, std::vector<uint8
     return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(n)));
   };
   const double reach = m.radius_px + 1.0;
-  const int x_begin = clamp_index(m.x_px - reach, width), x_end = clamp_index(m.x_px + reach + 1, width);
-  const int y_begin = clamp_index(m.y_px - reach, height), y_end = clamp_index(m.y_px + reach + 1, height);
+  const int x_begin = clamp_index(m.x_px - reach, width),
+            x_end = clamp_index(m.x_px + reach + 1, width);
+  const int y_begin = clamp_index(m.y_px - reach, height),
+            y_end = clamp_index(m.y_px + reach + 1, height);
   for (int y = y_begin; y < y_end; ++y) {
     for (int x = x_begin; x < x_end; ++x) {
       const double d = std::hypot(x + 0.5 - m.x_px, y + 0.5 - m.y_px);
@@ -241,7 +246,8 @@ void WritePng16(const fs::path& path, const Image<uint16_t>& dn) {
 Image<uint16_t> ReadPng16(const fs::path& path) {
   const std::string file = path.string();
   std::FILE* fp = std::fopen(path.c_str(), "rb");
-  if (fp == nullptr) throw InputError(file, "", std::string("cannot open file: ") + std::strerror(errno));
+  if (fp == nullptr)
+    throw InputError(file, "", std::string("cannot open file: ") + std::strerror(errno));
   Image<uint16_t> image;
   std::vector<png_bytep> rows;
   PngReadSink sink;
@@ -255,8 +261,9 @@ Image<uint16_t> ReadPng16(const fs::path& path) {
     case ReadStatus::kNotPng:
       throw InputError(file, "", "not a PNG file (bad signature)");
     case ReadStatus::kLibpngError:
-      throw InputError(file, "", std::string("cannot read PNG file (truncated or corrupt?): libpng: ") +
-                                     error.message);
+      throw InputError(
+          file, "",
+          std::string("cannot read PNG file (truncated or corrupt?): libpng: ") + error.message);
     case ReadStatus::kWrongFormat:
       throw InputError(file, "IHDR", "not a 16-bit greyscale PNG",
                        "bit depth " + std::to_string(sink.bit_depth) + ", colour type " +
@@ -269,7 +276,8 @@ Image<uint16_t> ReadPng16(const fs::path& path) {
                    std::to_string(sink.width) + "x" + std::to_string(sink.height));
 }
 
-void WritePreviewPng8(const fs::path& path, const Image<uint16_t>& dn, const PreviewOptions& options) {
+void WritePreviewPng8(const fs::path& path, const Image<uint16_t>& dn,
+                      const PreviewOptions& options) {
   const std::string file = path.string();
   ValidateSize(file, dn.width, dn.height, dn.data.size());
   ValidateOptions(file, options);

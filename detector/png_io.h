@@ -18,7 +18,7 @@
 
 namespace starsim::detector {
 
-// Writes dn as a 16-bit greyscale PNG atomically (zlib level 1 with the Sub
+// Writes dn as a 16-bit greyscale PNG atomically (zlib level 1, no row
 // filter, for speed). Throws InputError naming path for an empty image, an
 // unwritable destination or a libpng failure.
 void WritePng16(const std::filesystem::path& path, const Image<uint16_t>& dn);

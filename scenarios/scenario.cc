@@ -27,10 +27,10 @@ class Section {
  public:
   Section(const YAML::Node& node, std::string path, const std::string& file)
       : node_(node), path_(std::move(path)), file_(file) {
-    if (node_ && !node_.IsMap()) throw InputError(file_, path_.empty() ? "<top>" : path_, "must be a mapping");
+    if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) throw InputError(file_, path_.empty() ? "<top>" : path_, "must be a mapping");
   }
 
-  bool Has(const std::string& key) const { return node_ && node_[key]; }
+  bool Has(const std::string& key) const { return Get(key).IsDefined(); }
 
   double Number(const std::string& key, double fallback, double min, double max,
                 bool min_open = false) {
@@ -122,7 +122,7 @@ class Section {
 
   // Throws for any key never read.
   void RejectUnknown(const std::vector<std::string>& allowed) const {
-    if (!node_) return;
+    if (!node_.IsDefined() || !node_.IsMap()) return;
     std::set<std::string> ok(allowed.begin(), allowed.end());
     for (const auto& kv : node_) {
       const std::string key = kv.first.as<std::string>();
@@ -135,10 +135,13 @@ class Section {
   }
 
  private:
+  // The value at key, or an undefined node when the key is absent or null
+  // (reads through a const node: yaml-cpp's non-const operator[] inserts).
   YAML::Node Get(const std::string& key) const {
-    if (!node_) return YAML::Node();
-    YAML::Node v = node_[key];
-    if (v && v.IsNull()) return YAML::Node();
+    const YAML::Node& node = node_;
+    if (!node.IsDefined() || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node v = node[key];
+    if (!v.IsDefined() || v.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
     return v;
   }
   std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }

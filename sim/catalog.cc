@@ -113,48 +113,61 @@ bool ParseInt64(std::string_view s, int64_t* out) {
   return ec == std::errc() && ptr == end;
 }
 
-// A number in [min, max] (or [min, max) when max_exclusive); what names the
-// field and accepted spells the range with its unit for the message.
-double ParseRanged(const RowContext& ctx, std::string_view field, const std::string& what,
-                   double min, double max, bool max_exclusive, const std::string& accepted) {
-  std::string_view text = Trim(field);
+// An accepted interval [min, max] (or [min, max) when max_exclusive) and how
+// to spell it in a message, '@' standing for the field's name. Messages are
+// composed only on failure, so a good row costs no allocation.
+struct Range {
+  double min, max;
+  bool max_exclusive;
+  std::string_view accepted;
+};
+
+constexpr Range kRaRange{0.0, 360.0, true, "0 <= @ < 360 degrees"};
+constexpr Range kDecRange{-90.0, 90.0, false, "-90 <= @ <= 90 degrees"};
+constexpr Range kVMagRange{kVMagMin, kVMagMax, false, "-2 <= @ <= 30 magnitudes"};
+constexpr Range kBvRange{kBvMin, kBvMax, false, "-1 <= @ <= 7 magnitudes, or empty"};
+constexpr Range kPmRange{-kPmMaxMasPerYr, kPmMaxMasPerYr, false,
+                         "-20000 <= @ <= 20000 mas/yr, or blank"};
+
+std::string Accepted(const Range& range, std::string_view what) {
+  std::string out;
+  for (char c : range.accepted) {
+    if (c == '@') {
+      out += what;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+double ParseRanged(const RowContext& ctx, std::string_view field, std::string_view what,
+                   const Range& range) {
+  const std::string_view text = Trim(field);
   double value = 0;
-  if (!ParseDouble(text, &value)) ctx.Fail(what + " is not a number", text, accepted);
-  if (!(value >= min && (max_exclusive ? value < max : value <= max))) {
-    ctx.Fail(what + " is out of range", text, accepted);
+  if (!ParseDouble(text, &value)) {
+    ctx.Fail(std::string(what) + " is not a number", text, Accepted(range, what));
+  }
+  if (!(value >= range.min && (range.max_exclusive ? value < range.max : value <= range.max))) {
+    ctx.Fail(std::string(what) + " is out of range", text, Accepted(range, what));
   }
   return value;
 }
 
-int64_t ParseId(const RowContext& ctx, std::string_view field, const std::string& what) {
-  std::string_view text = Trim(field);
+int64_t ParseId(const RowContext& ctx, std::string_view field, std::string_view what) {
+  const std::string_view text = Trim(field);
   int64_t id = 0;
   if (!ParseInt64(text, &id) || id <= 0) {
-    ctx.Fail(what + " is not a positive integer", text, "a positive integer");
+    ctx.Fail(std::string(what) + " is not a positive integer", text, "a positive integer");
   }
   return id;
 }
 
-double ParseRaDeg(const RowContext& ctx, std::string_view field, const std::string& what) {
-  return ParseRanged(ctx, field, what, 0.0, 360.0, true, "0 <= " + what + " < 360 degrees");
-}
-
-double ParseDecDeg(const RowContext& ctx, std::string_view field, const std::string& what) {
-  return ParseRanged(ctx, field, what, -90.0, 90.0, false,
-                     "-90 <= " + what + " <= 90 degrees");
-}
-
-double ParseVMag(const RowContext& ctx, std::string_view field, const std::string& what) {
-  return ParseRanged(ctx, field, what, kVMagMin, kVMagMax, false,
-                     "-2 <= " + what + " <= 30 magnitudes");
-}
-
 // Empty field: no B-V.
 std::optional<double> ParseBv(const RowContext& ctx, std::string_view field,
-                              const std::string& what) {
+                              std::string_view what) {
   if (IsBlank(field)) return std::nullopt;
-  return ParseRanged(ctx, field, what, kBvMin, kBvMax, false,
-                     "-1 <= " + what + " <= 7 magnitudes, or empty");
+  return ParseRanged(ctx, field, what, kBvRange);
 }
 
 Star MakeStar(int64_t id, double ra_rad, double dec_rad, double v_mag, std::optional<double> b_v) {
@@ -180,8 +193,8 @@ void RaDecFromVector(const Eigen::Vector3d& v, double* ra_rad, double* dec_rad) 
 
 // Moves a position by its proper motion over dt_yr, linearly in the tangent
 // plane (see the header): u = normalise(u0 + dt (pm_ra e_ra + pm_dec e_dec)).
-void PropagateProperMotion(double pm_ra_cosdec_rad_per_yr, double pm_dec_rad_per_yr,
-                           double dt_yr, double* ra_rad, double* dec_rad) {
+void PropagateProperMotion(double pm_ra_cosdec_rad_per_yr, double pm_dec_rad_per_yr, double dt_yr,
+                           double* ra_rad, double* dec_rad) {
   const double sa = std::sin(*ra_rad), ca = std::cos(*ra_rad);
   const double sd = std::sin(*dec_rad), cd = std::cos(*dec_rad);
   const Eigen::Vector3d u0(cd * ca, cd * sa, sd);
@@ -250,9 +263,9 @@ Catalog ParseStarsimCsv(std::string_view text, const std::string& source_name) {
                std::string(kCsvHeader));
     }
     const int64_t hip = ParseId(ctx, fields[0], "hip");
-    const double ra_deg = ParseRaDeg(ctx, fields[1], "ra_deg");
-    const double dec_deg = ParseDecDeg(ctx, fields[2], "dec_deg");
-    const double v_mag = ParseVMag(ctx, fields[3], "v_mag");
+    const double ra_deg = ParseRanged(ctx, fields[1], "ra_deg", kRaRange);
+    const double dec_deg = ParseRanged(ctx, fields[2], "dec_deg", kDecRange);
+    const double v_mag = ParseRanged(ctx, fields[3], "v_mag", kVMagRange);
     const std::optional<double> b_v = ParseBv(ctx, fields[4], "b_v");
     catalog.stars.push_back(MakeStar(hip, ra_deg * kRadPerDeg, dec_deg * kRadPerDeg, v_mag, b_v));
   }
@@ -311,18 +324,13 @@ Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
       ++catalog.rows_skipped;  // no astrometric solution, or no V magnitude
       continue;
     }
-    const double v_mag = ParseVMag(ctx, h[5], "Vmag (H5)");
-    double ra_rad = ParseRaDeg(ctx, h[8], "RAdeg (H8)") * kRadPerDeg;
-    double dec_rad = ParseDecDeg(ctx, h[9], "DEdeg (H9)") * kRadPerDeg;
-    const std::string pm_range = "|pm| <= 20000 mas/yr, or blank";
+    const double v_mag = ParseRanged(ctx, h[5], "Vmag (H5)", kVMagRange);
+    double ra_rad = ParseRanged(ctx, h[8], "RAdeg (H8)", kRaRange) * kRadPerDeg;
+    double dec_rad = ParseRanged(ctx, h[9], "DEdeg (H9)", kDecRange) * kRadPerDeg;
     const double pm_ra_mas_per_yr =
-        IsBlank(h[12]) ? 0.0
-                       : ParseRanged(ctx, h[12], "pmRA (H12)", -kPmMaxMasPerYr, kPmMaxMasPerYr,
-                                     false, pm_range);
+        IsBlank(h[12]) ? 0.0 : ParseRanged(ctx, h[12], "pmRA (H12)", kPmRange);
     const double pm_dec_mas_per_yr =
-        IsBlank(h[13]) ? 0.0
-                       : ParseRanged(ctx, h[13], "pmDE (H13)", -kPmMaxMasPerYr, kPmMaxMasPerYr,
-                                     false, pm_range);
+        IsBlank(h[13]) ? 0.0 : ParseRanged(ctx, h[13], "pmDE (H13)", kPmRange);
     const std::optional<double> b_v = ParseBv(ctx, h[37], "B-V (H37)");
     PropagateProperMotion(pm_ra_mas_per_yr * kRadPerMas, pm_dec_mas_per_yr * kRadPerMas,
                           kHipMainToJ2000Yr, &ra_rad, &dec_rad);
@@ -363,26 +371,27 @@ Catalog ParseBsc5(std::string_view text, const std::string& source_name) {
       ++catalog.rows_skipped;  // no V magnitude
       continue;
     }
-    const double ra_h = ParseRanged(ctx, Bytes(line, 76, 77), "RAh (bytes 76-77)", 0, 23, false,
-                                    "an integer 0..23 hours");
-    const double ra_m = ParseRanged(ctx, Bytes(line, 78, 79), "RAm (bytes 78-79)", 0, 59, false,
-                                    "an integer 0..59 minutes");
-    const double ra_s = ParseRanged(ctx, Bytes(line, 80, 83), "RAs (bytes 80-83)", 0, 60, true,
-                                    "0 <= RAs < 60 seconds");
+    constexpr Range kHours{0, 23, false, "an integer 0..23 hours"};
+    constexpr Range kMinutes{0, 59, false, "an integer 0..59 minutes"};
+    constexpr Range kSeconds{0, 60, true, "0 <= @ < 60 seconds"};
+    constexpr Range kDegrees{0, 90, false, "an integer 0..90 degrees"};
+    constexpr Range kArcmin{0, 59, false, "an integer 0..59 arcmin"};
+    constexpr Range kArcsec{0, 59, false, "an integer 0..59 arcsec"};
+    const double ra_h = ParseRanged(ctx, Bytes(line, 76, 77), "RAh (bytes 76-77)", kHours);
+    const double ra_m = ParseRanged(ctx, Bytes(line, 78, 79), "RAm (bytes 78-79)", kMinutes);
+    const double ra_s = ParseRanged(ctx, Bytes(line, 80, 83), "RAs (bytes 80-83)", kSeconds);
     const std::string_view sign = Bytes(line, 84, 84);
     if (sign != "+" && sign != "-") ctx.Fail("DE- (byte 84) is not a sign", sign, "'+' or '-'");
-    const double de_d = ParseRanged(ctx, Bytes(line, 85, 86), "DEd (bytes 85-86)", 0, 90, false,
-                                    "an integer 0..90 degrees");
-    const double de_m = ParseRanged(ctx, Bytes(line, 87, 88), "DEm (bytes 87-88)", 0, 59, false,
-                                    "an integer 0..59 arcmin");
-    const double de_s = ParseRanged(ctx, Bytes(line, 89, 90), "DEs (bytes 89-90)", 0, 59, false,
-                                    "an integer 0..59 arcsec");
+    const double de_d = ParseRanged(ctx, Bytes(line, 85, 86), "DEd (bytes 85-86)", kDegrees);
+    const double de_m = ParseRanged(ctx, Bytes(line, 87, 88), "DEm (bytes 87-88)", kArcmin);
+    const double de_s = ParseRanged(ctx, Bytes(line, 89, 90), "DEs (bytes 89-90)", kArcsec);
     const double ra_deg = 15.0 * (ra_h + ra_m / 60.0 + ra_s / 3600.0);
     const double dec_deg = (sign == "-" ? -1.0 : 1.0) * (de_d + de_m / 60.0 + de_s / 3600.0);
     if (!(dec_deg >= -90.0 && dec_deg <= 90.0)) {
       ctx.Fail("declination is out of range", Bytes(line, 84, 90), "-90 <= Dec <= 90 degrees");
     }
-    const double v_mag = ParseVMag(ctx, Bytes(line, 103, 107), "Vmag (bytes 103-107)");
+    const double v_mag =
+        ParseRanged(ctx, Bytes(line, 103, 107), "Vmag (bytes 103-107)", kVMagRange);
     const std::optional<double> b_v = ParseBv(ctx, Bytes(line, 110, 114), "B-V (bytes 110-114)");
     catalog.stars.push_back(MakeStar(hr, ra_deg * kRadPerDeg, dec_deg * kRadPerDeg, v_mag, b_v));
   }
@@ -395,8 +404,8 @@ Catalog ParseBsc5(std::string_view text, const std::string& source_name) {
 
 Catalog ReadCatalogFile(const fs::path& path, CatalogFormat format) {
   const std::string file = path.string();
-  const std::string accepted = "a catalog file in " + std::string(CatalogFormatName(format)) +
-                               " format";
+  const std::string accepted =
+      "a catalog file in " + std::string(CatalogFormatName(format)) + " format";
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) {

@@ -61,9 +61,13 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
   out.expected_star_e = Image<float>(win.width_px, win.height_px, 0.0f);
   // Stars whose stamps can touch the detector are rendered; those whose
   // centres are on it are listed in the truth.
-  const double margin_px = psf_.SupportRadiusPx() + 1.0;
-  const std::vector<StarTruth> candidates = ProjectStars(scene, margin_px);
+  const std::vector<StarTruth> candidates = ProjectStars(scene, psf_.SupportRadiusPx() + 1.0);
+  const double reach_px = psf_.SupportRadiusPx() + 1.0;
   for (const StarTruth& t : candidates) {
+    // Stamp mode: a window renders only the stars whose stamps reach it.
+    if (t.x_px + reach_px < win.x0_px || t.x_px - reach_px > win.x0_px + win.width_px ||
+        t.y_px + reach_px < win.y0_px || t.y_px - reach_px > win.y0_px + win.height_px)
+      continue;
     double enclosed[3] = {0, 0, 0};
     for (int c = 0; c < 3; ++c) {
       // Skip channels with no light; mono sensors use the green channel only.
@@ -86,7 +90,9 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
         }
       }
     }
-    if (camera_.InsideDetector({t.x_px, t.y_px})) {
+    const bool in_window = t.x_px >= win.x0_px && t.y_px >= win.y0_px &&
+                           t.x_px <= win.x0_px + win.width_px && t.y_px <= win.y0_px + win.height_px;
+    if (in_window && camera_.InsideDetector({t.x_px, t.y_px})) {
       StarTruth listed = t;
       listed.enclosed_fraction = enclosed[1];
       out.stars.push_back(listed);

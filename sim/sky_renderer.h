@@ -64,7 +64,7 @@ struct SkyFrame {
   detector::Frame frame;
   Image<float> expected_e;        // mean electrons per pixel: stars + sky + dark
   Image<float> expected_star_e;   // mean electrons per pixel from stars alone
-  std::vector<StarTruth> stars;   // sorted by V magnitude, brightest first
+  std::vector<StarTruth> stars;   // centres on the window (the detector), brightest first
   std::array<double, 3> sky_e_per_px{};  // background electrons per pixel per channel
 };
 

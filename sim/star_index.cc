@@ -131,9 +131,9 @@ StarIndex::StarIndex(const Catalog& catalog) {
             if (cell_begin_[cell] < cell_begin_[cell + 1]) min_v = v_mag_[cell_begin_[cell]];
           } else {
             for (int child = 0; child < 4; ++child) {
-              min_v = std::min(min_v, nodes_[NodeId(level + 1, face, 2 * i + (child & 1),
-                                                    2 * j + (child >> 1))]
-                                          .min_v_mag);
+              min_v = std::min(
+                  min_v, nodes_[NodeId(level + 1, face, 2 * i + (child & 1), 2 * j + (child >> 1))]
+                             .min_v_mag);
             }
           }
           node.min_v_mag = min_v;
@@ -155,8 +155,8 @@ std::vector<int> StarIndex::QueryCone(const Eigen::Vector3d& center_icrs, double
   const double cos_radius =
       radius >= kPi ? -std::numeric_limits<double>::infinity() : std::cos(radius);
   // Near 0 and pi, cos is flat and the margin would no longer cover rounding.
-  const bool allow_whole = radius >= kPi || (radius >= kMinWholeNodeRadiusRad &&
-                                             radius <= kPi - kMinWholeNodeRadiusRad);
+  const bool allow_whole =
+      radius >= kPi || (radius >= kMinWholeNodeRadiusRad && radius <= kPi - kMinWholeNodeRadiusRad);
   std::vector<int> out;
   for (int face = 0; face < kFaces; ++face) {
     Visit(0, face, 0, 0, center, radius, cos_radius, v_mag_limit, allow_whole, &out);

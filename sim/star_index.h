@@ -66,9 +66,8 @@ class StarIndex {
   static int CellId(int face, int i, int j);
   static int NodeId(int level, int face, int i, int j);
 
-  void Visit(int level, int face, int i, int j, const Eigen::Vector3d& center,
-             double radius_rad, double cos_radius, double v_mag_limit, bool allow_whole,
-             std::vector<int>* out) const;
+  void Visit(int level, int face, int i, int j, const Eigen::Vector3d& center, double radius_rad,
+             double cos_radius, double v_mag_limit, bool allow_whole, std::vector<int>* out) const;
   void AppendCell(int cell, double v_mag_limit, std::vector<int>* out) const;
   void AppendCellTested(int cell, const Eigen::Vector3d& center, double cos_radius,
                         double v_mag_limit, std::vector<int>* out) const;

@@ -1,5 +1,6 @@
 // Frame file formats: FITS, OpenEXR, PNG (detector/fits_io.h, exr_io.h, png_io.h).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -65,7 +66,8 @@ Frame TestFrame() {
   m.sensor_height_px = 1944;
   m.origin_x_px = 101;  // odd: the window starts on the other CFA column
   m.origin_y_px = 37;
-  m.extra = {{"exposure_absolute", "375"}, {"scenario_hash", "9f3a0c17e2b4"}, {"Mixed Case", "a=b"}};
+  m.extra = {
+      {"exposure_absolute", "375"}, {"scenario_hash", "9f3a0c17e2b4"}, {"Mixed Case", "a=b"}};
   return f;
 }
 
@@ -248,15 +250,15 @@ TEST_F(FileIoTest, FitsRejectsCardsItCannotWrite) {
   const Frame frame = TestFrame();
   const fs::path path = Path("bad.fits");
   const std::vector<std::vector<FitsCard>> bad = {
-      {{"crpix1", 1.0, ""}},                     // lower case
-      {{"TOOLONGKEY", 1.0, ""}},                 // > 8 characters
-      {{"EXPTIME", 1.0, ""}},                    // written from the metadata
-      {{"EXTRA1", std::string("a=b"), ""}},      // reserved for meta.extra
-      {{"NAXIS1", int64_t{3}, ""}},              // structural
-      {{"CRPIX1", std::nan(""), ""}},            // not finite
+      {{"crpix1", 1.0, ""}},                           // lower case
+      {{"TOOLONGKEY", 1.0, ""}},                       // > 8 characters
+      {{"EXPTIME", 1.0, ""}},                          // written from the metadata
+      {{"EXTRA1", std::string("a=b"), ""}},            // reserved for meta.extra
+      {{"NAXIS1", int64_t{3}, ""}},                    // structural
+      {{"CRPIX1", std::nan(""), ""}},                  // not finite
       {{"OBSERVER", std::string("caf\xc3\xa9"), ""}},  // not ASCII
       {{"CRPIX1", 1.0, ""}, {"CRPIX1", 2.0, ""}},      // duplicate
-      {{"HISTORY", 1.0, ""}},                    // commentary must be text
+      {{"HISTORY", 1.0, ""}},                          // commentary must be text
   };
   for (const auto& cards : bad) {
     EXPECT_INPUT_ERROR_NAMING(WriteFits(path, frame, cards), path.string());
@@ -267,15 +269,48 @@ TEST_F(FileIoTest, FitsRejectsCardsItCannotWrite) {
   EXPECT_FALSE(fs::exists(path));
 }
 
+TEST_F(FileIoTest, MetadataThatCannotBeReadBackIsNotWritten) {
+  const std::vector<std::pair<std::function<void(FrameMetadata&)>, std::string>> cases = {
+      {[](FrameMetadata& m) { m.adc_bits = 0; }, "ADCBITS"},
+      {[](FrameMetadata& m) { m.exposure_s = std::nan(""); }, "EXPTIME"},
+      {[](FrameMetadata& m) { m.gain_dn_per_e = 0; }, "KSYS"},
+      {[](FrameMetadata& m) { m.pitch_y_m = -1e-6; }, "YPIXSZ"},
+      {[](FrameMetadata& m) { m.origin_x_px = -2; }, "XORGSUBF"},
+  };
+  for (const auto& [mutate, key] : cases) {
+    Frame frame = TestFrame();
+    mutate(frame.meta);
+    EXPECT_INPUT_ERROR_NAMING(WriteFits(Path("m.fits"), frame), key);
+    EXPECT_INPUT_ERROR_NAMING(WriteExr(Path("m.exr"), frame), key);
+    EXPECT_FALSE(fs::exists(Path("m.fits")));
+    EXPECT_FALSE(fs::exists(Path("m.exr")));
+  }
+  // FITS-only limits: ASCII strings, extra keys without '='.
+  Frame frame = TestFrame();
+  frame.meta.camera_model =
+      "MT9P031\xe2\x80\x91"
+      "class";
+  EXPECT_INPUT_ERROR_NAMING(WriteFits(Path("m.fits"), frame), "INSTRUME");
+  frame = TestFrame();
+  frame.meta.extra["a=b"] = "c";
+  EXPECT_INPUT_ERROR_NAMING(WriteFits(Path("m.fits"), frame), "meta.extra");
+  EXPECT_FALSE(fs::exists(Path("m.fits")));
+  const ExrContents back = (WriteExr(Path("m.exr"), frame), ReadExr(Path("m.exr")));
+  EXPECT_EQ(back.frame.meta.extra, frame.meta.extra);
+}
+
 // Astropy reads our FITS with FITS pixel (1, 1) = our pixel (0, 0) and
 // NAXIS1 = width; it also writes FITS files in other tools' conventions that
 // ReadFits must accept (or reject cleanly). Our PNG files are decoded by a
 // from-scratch decoder (stdlib zlib) to check byte order and the preview.
 constexpr char kAstropyScript[] = R"PY(
 import struct, sys, zlib
-import numpy as np
-from astropy.io import fits
-from astropy.wcs import WCS
+try:
+    import numpy as np
+    from astropy.io import fits
+    from astropy.wcs import WCS
+except ImportError:
+    sys.exit(77)  # this interpreter lacks astropy: try the next one
 
 fits_path, png_path, preview_path, outdir = sys.argv[1:5]
 out = []
@@ -353,17 +388,22 @@ fits.PrimaryHDU(np.zeros((2, 4, 5), dtype=np.uint16)).writeto(outdir + '/cube.fi
 print('\n'.join(out))
 )PY";
 
-// A python3 that has astropy, or "" (the test is skipped).
-std::string FindAstropyPython() {
+// Runs `script args` with the first python3 that has astropy and numpy
+// ($STARSIM_PYTHON, python3 on PATH, /usr/bin/python3; the script exits 77
+// when its imports fail). Returns the exit status, or 77 if none has them.
+int RunWithAstropyPython(const std::string& script_and_args, std::string* used) {
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("STARSIM_PYTHON")) candidates.emplace_back(env);
   candidates.insert(candidates.end(), {"python3", "/usr/bin/python3"});
   for (const std::string& python : candidates) {
-    const std::string probe =
-        python + " -c 'import astropy.io.fits, astropy.wcs, numpy' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) == 0) return python;
+    const int status = std::system((python + " " + script_and_args).c_str());
+    if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) == 127)
+      continue;  // no such program
+    if (WEXITSTATUS(status) == 77) continue;
+    *used = python;
+    return WEXITSTATUS(status);
   }
-  return "";
+  return 77;
 }
 
 std::map<std::string, std::vector<std::string>> ParseKeyedLines(const std::string& text) {
@@ -386,9 +426,6 @@ std::vector<long> ToLongs(const std::vector<std::string>& words) {
 }
 
 TEST_F(FileIoTest, AstropyReadsOurFilesAndWeReadTheirs) {
-  const std::string python = FindAstropyPython();
-  if (python.empty()) GTEST_SKIP() << "no python3 with astropy and numpy";
-
   const Frame frame = TestFrame();
   const double star_x_px = 20.25, star_y_px = 30.75;
   WriteFits(Path("frame.fits"), frame, WcsCards(star_x_px, star_y_px));
@@ -398,15 +435,15 @@ TEST_F(FileIoTest, AstropyReadsOurFilesAndWeReadTheirs) {
   options.high_percentile = 100.0;
   options.markers = {{10.5, 20.5, 4.0}};  // centred on pixel (10, 20)
   WritePreviewPng8(Path("preview.png"), frame.dn, options);
-  {
-    std::ofstream(Path("check.py")) << kAstropyScript;
-  }
-  const std::string command = python + " " + Path("check.py").string() + " " +
-                              Path("frame.fits").string() + " " + Path("frame.png").string() + " " +
-                              Path("preview.png").string() + " " + dir_.string() + " > " +
-                              Path("out.txt").string() + " 2> " + Path("err.txt").string();
-  ASSERT_EQ(std::system(command.c_str()), 0)
-      << command << "\n" << std::ifstream(Path("err.txt")).rdbuf();
+  { std::ofstream(Path("check.py")) << kAstropyScript; }
+  const std::string args = Path("check.py").string() + " " + Path("frame.fits").string() + " " +
+                           Path("frame.png").string() + " " + Path("preview.png").string() + " " +
+                           dir_.string() + " > " + Path("out.txt").string() + " 2> " +
+                           Path("err.txt").string();
+  std::string python;
+  const int status = RunWithAstropyPython(args, &python);
+  if (status == 77) GTEST_SKIP() << "no python3 with astropy and numpy";
+  ASSERT_EQ(status, 0) << python << " " << args << "\n" << std::ifstream(Path("err.txt")).rdbuf();
   std::stringstream text;
   text << std::ifstream(Path("out.txt")).rdbuf();
   auto out = ParseKeyedLines(text.str());
@@ -510,11 +547,13 @@ TEST_F(FileIoTest, ExrRoundTripIsExact) {
   ExpectMetadataEq(back.frame.meta, frame.meta);
   EXPECT_EQ(back.string_attributes, attributes);
   ASSERT_EQ(back.layers.size(), 2u);
-  for (const auto& [name, image] : {std::pair{"expected_e", &expected}, std::pair{"background_e", &background}}) {
+  for (const auto& [name, image] :
+       {std::pair{"expected_e", &expected}, std::pair{"background_e", &background}}) {
     const Image<float>& got = back.layers.at(name);
     ASSERT_EQ(got.width, kWidth);
     ASSERT_EQ(got.height, kHeight);
-    EXPECT_EQ(std::memcmp(got.data.data(), image->data.data(), image->data.size() * sizeof(float)), 0)
+    EXPECT_EQ(std::memcmp(got.data.data(), image->data.data(), image->data.size() * sizeof(float)),
+              0)
         << name;
   }
 
@@ -574,10 +613,17 @@ TEST_F(FileIoTest, PreviewValidatesOptionsAndIsNotRaw) {
   const std::vector<std::pair<PreviewOptions, std::string>> cases = {
       {bad([](PreviewOptions& o) { o.low_percentile = -1; }), "low_percentile"},
       {bad([](PreviewOptions& o) { o.high_percentile = 101; }), "high_percentile"},
-      {bad([](PreviewOptions& o) { o.low_percentile = 50, o.high_percentile = 40; }), "high_percentile"},
+      {bad([](PreviewOptions& o) { o.low_percentile = 50, o.high_percentile = 40; }),
+       "high_percentile"},
       {bad([](PreviewOptions& o) { o.gamma = 0; }), "gamma"},
-      {bad([](PreviewOptions& o) { o.markers = {{1, 1, -2}}; }), "markers[0].radius_px"},
-      {bad([](PreviewOptions& o) { o.markers = {{1, 1, 1}, {std::nan(""), 1, 1}}; }), "markers[1].x_px"},
+      {bad([](PreviewOptions& o) {
+         o.markers = {{1, 1, -2}};
+       }),
+       "markers[0].radius_px"},
+      {bad([](PreviewOptions& o) {
+         o.markers = {{1, 1, 1}, {std::nan(""), 1, 1}};
+       }),
+       "markers[1].x_px"},
   };
   for (const auto& [o, key] : cases) {
     EXPECT_INPUT_ERROR_NAMING(WritePreviewPng8(path, dn, o), key);

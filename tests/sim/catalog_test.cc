@@ -158,7 +158,8 @@ TEST(CatalogFormat, ParsesTheThreeNamesAndNothingElse) {
   EXPECT_EQ(ParseCatalogFormat("bsc5"), CatalogFormat::kBsc5);
   EXPECT_EQ(ParseCatalogFormat("BSC5"), std::nullopt);
   EXPECT_EQ(ParseCatalogFormat(""), std::nullopt);
-  for (CatalogFormat f : {CatalogFormat::kStarsimCsv, CatalogFormat::kHipMain, CatalogFormat::kBsc5}) {
+  for (CatalogFormat f :
+       {CatalogFormat::kStarsimCsv, CatalogFormat::kHipMain, CatalogFormat::kBsc5}) {
     EXPECT_EQ(ParseCatalogFormat(CatalogFormatName(f)), f);
   }
 }
@@ -191,9 +192,8 @@ TEST(StarsimCsv, ReadsFixtureWithCommentsBlankLinesAndMissingBv) {
 }
 
 TEST(StarsimCsv, AcceptsCrlfLineEnds) {
-  const Catalog catalog =
-      ParseStarsimCsv("# c\r\nhip,ra_deg,dec_deg,v_mag,b_v\r\n32349,101.2872,-16.7161,-1.44,0.009\r\n",
-                      "crlf.csv");
+  const Catalog catalog = ParseStarsimCsv(
+      "# c\r\nhip,ra_deg,dec_deg,v_mag,b_v\r\n32349,101.2872,-16.7161,-1.44,0.009\r\n", "crlf.csv");
   ASSERT_EQ(catalog.stars.size(), 1u);
   EXPECT_DOUBLE_EQ(catalog.stars[0].b_v, 0.009);
 }
@@ -262,7 +262,8 @@ TEST(HipMain, AgreesWithEmbeddedXhipPositionsAtJ2000) {
   // its J2000 positions differ from propagated 1997 ones by a few mas; the
   // CSV rounds to 1e-4 deg (0.18 arcsec per coordinate). Without the
   // propagation Sirius would be 11.7 arcsec off.
-  const Catalog hip = ReadCatalogFile(FixtureDir() / "hip_main_fixture.dat", CatalogFormat::kHipMain);
+  const Catalog hip =
+      ReadCatalogFile(FixtureDir() / "hip_main_fixture.dat", CatalogFormat::kHipMain);
   const Catalog xhip = LoadEmbeddedCatalog();
   const double bound_mas = std::hypot(180.0, 180.0) + 20.0;
   for (int64_t id : {11767, 27989, 32349, 91262}) {
@@ -334,10 +335,9 @@ TEST(CatalogBadInput, DirectoryIsNotACatalog) {
 }
 
 TEST(CatalogBadInput, WrongFieldCountNamesFileLineAndRow) {
-  const fs::path path =
-      WriteTemp("bad_fields.csv", std::string("# comment\n") + kHeader +
-                                      "32349,101.2872,-16.7161,-1.44,0.009\n"
-                                      "91262,279.2347,38.7837,0.03\n");
+  const fs::path path = WriteTemp("bad_fields.csv", std::string("# comment\n") + kHeader +
+                                                        "32349,101.2872,-16.7161,-1.44,0.009\n"
+                                                        "91262,279.2347,38.7837,0.03\n");
   ExpectInputError([&] { ReadCsv(path); },
                    {"bad_fields.csv", "line 4", "found 4", "91262,279.2347,38.7837,0.03"});
   const fs::path extra = WriteTemp("extra_fields.csv", std::string(kHeader) + "1,2,3,4,5,6\n");
@@ -347,9 +347,8 @@ TEST(CatalogBadInput, WrongFieldCountNamesFileLineAndRow) {
 TEST(CatalogBadInput, NonNumericRaNamesValueAndRange) {
   const fs::path path =
       WriteTemp("bad_ra.csv", std::string(kHeader) + "32349,10x1.28,-16.7161,-1.44,0.009\n");
-  ExpectInputError([&] { ReadCsv(path); },
-                   {"bad_ra.csv", "line 2", "ra_deg is not a number", "\"10x1.28\"",
-                    "0 <= ra_deg < 360"});
+  ExpectInputError([&] { ReadCsv(path); }, {"bad_ra.csv", "line 2", "ra_deg is not a number",
+                                            "\"10x1.28\"", "0 <= ra_deg < 360"});
   const fs::path nan = WriteTemp("nan_ra.csv", std::string(kHeader) + "32349,nan,-16.7,-1.44,\n");
   ExpectInputError([&] { ReadCsv(nan); }, {"nan_ra.csv", "\"nan\""});
 }
@@ -357,9 +356,8 @@ TEST(CatalogBadInput, NonNumericRaNamesValueAndRange) {
 TEST(CatalogBadInput, OutOfRangeValuesNameValueAndRange) {
   const fs::path dec =
       WriteTemp("bad_dec.csv", std::string(kHeader) + "32349,101.2872,-96.5,-1.44,0.009\n");
-  ExpectInputError([&] { ReadCsv(dec); },
-                   {"bad_dec.csv", "line 2", "dec_deg is out of range", "\"-96.5\"",
-                    "-90 <= dec_deg <= 90 degrees"});
+  ExpectInputError([&] { ReadCsv(dec); }, {"bad_dec.csv", "line 2", "dec_deg is out of range",
+                                           "\"-96.5\"", "-90 <= dec_deg <= 90 degrees"});
   const fs::path ra = WriteTemp("bad_ra360.csv", std::string(kHeader) + "1,360,0,5,\n");
   ExpectInputError([&] { ReadCsv(ra); }, {"bad_ra360.csv", "\"360\"", "0 <= ra_deg < 360"});
   const fs::path v = WriteTemp("bad_v.csv", std::string(kHeader) + "1,10,0,31.5,\n");
@@ -493,7 +491,8 @@ TEST(StarIndex, QueryConeEqualsBruteForceOnEmbeddedCatalog) {
   int64_t total = 0;
   int nonempty = 0;
   for (const Cone& cone : TestCones()) {
-    for (double v_limit : {-1.0, 2.0, 4.5, 6.0, 7.25, 8.0, std::numeric_limits<double>::infinity()}) {
+    for (double v_limit :
+         {-1.0, 2.0, 4.5, 6.0, 7.25, 8.0, std::numeric_limits<double>::infinity()}) {
       const std::vector<int> expected =
           BruteForceCone(catalog, cone.center_icrs, cone.radius_rad, v_limit);
       const std::vector<int> got = index.QueryCone(cone.center_icrs, cone.radius_rad, v_limit);
@@ -536,7 +535,8 @@ TEST(StarIndex, QueryConeIsExactForStarsOnCellBoundaries) {
   for (const Star& target : catalog.stars) {
     for (double radius_deg : {0.01, 1.0, 3.0}) {
       const double r = radius_deg * kRadPerDeg;
-      ASSERT_EQ(index.QueryCone(target.u_icrs, r, 4.0), BruteForceCone(catalog, target.u_icrs, r, 4.0))
+      ASSERT_EQ(index.QueryCone(target.u_icrs, r, 4.0),
+                BruteForceCone(catalog, target.u_icrs, r, 4.0))
           << "star " << target.id << ", radius " << radius_deg << " deg";
     }
   }

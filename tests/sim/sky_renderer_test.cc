@@ -1,2 +1,158 @@
+// The sky renderer against truth: positions, flux conservation, determinism.
+#include "sim/sky_renderer.h"
+
+#include <cmath>
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Empty) {}
+
+#include "optics/spectrum.h"
+
+namespace starsim::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+class SkyRendererTest : public ::testing::Test {
+ protected:
+  SkyRendererTest()
+      : catalog_(LoadEmbeddedCatalog()),
+        index_(catalog_),
+        camera_(optics::CameraParams{}),
+        psf_({optics::BivariateNormal{1.3, 1.3, 0.0}, optics::BivariateNormal{1.2, 1.2, 0.0},
+              optics::BivariateNormal{1.1, 1.1, 0.0}}),
+        detector_(detector::DetectorParams{}),
+        renderer_(catalog_, index_, camera_, psf_, detector_) {
+    scene_.attitude = Attitude::FromRaDecRoll(83.8 * kDeg, -1.0 * kDeg, 180 * kDeg);
+    scene_.exposure_s = 0.5;
+  }
+
+  Catalog catalog_;
+  StarIndex index_;
+  optics::Camera camera_;
+  optics::GaussianPsf psf_;
+  detector::DetectorModel detector_;
+  SkyRenderer renderer_;
+  SkyScene scene_;
+};
+
+TEST_F(SkyRendererTest, TruthPositionsAreTheClosedFormProjection) {
+  const auto stars = renderer_.ProjectStars(scene_, 0.0);
+  ASSERT_GT(stars.size(), 300u);
+  const Eigen::Matrix3d& R = scene_.attitude.R_sensor_from_icrs();
+  const double f_px = 12e-3 / 2.2e-6;
+  for (const auto& t : stars) {
+    const Eigen::Vector3d u = R * catalog_.stars[t.star_index].u_icrs;
+    EXPECT_NEAR(t.x_px, 1296.0 + f_px * u.x() / u.z(), 1e-9);
+    EXPECT_NEAR(t.y_px, 972.0 + f_px * u.y() / u.z(), 1e-9);
+  }
+  // Roll 180° shows north up: Betelgeuse (HIP 27989, δ = +7.4°) above Rigel (HIP 24436, δ = −8.2°),
+  // and east left: Betelgeuse (α = 88.8°) left of Rigel (α = 78.6°).
+  const StarTruth* betelgeuse = nullptr;
+  const StarTruth* rigel = nullptr;
+  for (const auto& t : stars) {
+    if (catalog_.stars[t.star_index].id == 27989) betelgeuse = &t;
+    if (catalog_.stars[t.star_index].id == 24436) rigel = &t;
+  }
+  ASSERT_TRUE(betelgeuse && rigel);
+  EXPECT_LT(betelgeuse->y_px, rigel->y_px);
+  EXPECT_LT(betelgeuse->x_px, rigel->x_px);
+}
+
+TEST_F(SkyRendererTest, ExpectedElectronsAreConserved) {
+  scene_.sky_background_vmag_per_arcsec2 = std::numeric_limits<double>::infinity();
+  const SkyFrame f = renderer_.Render(scene_, RenderRequest{});
+  // Independent prediction: for every rendered star and channel, e_c times
+  // the PSF mass that falls on that channel's pixels of the detector.
+  double predicted = 0.0;
+  for (const auto& t : renderer_.ProjectStars(scene_, psf_.SupportRadiusPx() + 1.0)) {
+    for (int c = 0; c < 3; ++c) {
+      const optics::PsfStamp st = psf_.Render(t.x_px, t.y_px, c);
+      for (int j = 0; j < st.height; ++j) {
+        for (int i = 0; i < st.width; ++i) {
+          const int x = st.x0 + i, y = st.y0 + j;
+          if (x < 0 || y < 0 || x >= 2592 || y >= 1944) continue;
+          if (static_cast<int>(detector::ChannelAt(detector::BayerPattern::kGRBG, x, y)) != c) continue;
+          predicted += t.expected_e[c] * st.fraction[j * st.width + i];
+        }
+      }
+    }
+  }
+  double rendered = 0.0;
+  for (float v : f.expected_star_e.data) rendered += v;
+  EXPECT_NEAR(rendered, predicted, 1e-5 * predicted);  // float accumulation
+  // Each star's whole flux: a lone bright star away from the edges sums to
+  // its radiometric electrons, the Bayer weights 1/4 R, 1/2 G, 1/4 B.
+  for (const auto& t : f.stars) {
+    if (t.x_px < 20 || t.y_px < 20 || t.x_px > 2572 || t.y_px > 1924) continue;
+    EXPECT_NEAR(t.enclosed_fraction, 1.0, 1e-4);
+  }
+  // The radiometry itself: V, B−V → e⁻ through the channel QE.
+  const Star& s = catalog_.stars[f.stars[0].star_index];
+  const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(s.v_mag, s.b_v),
+                                                   detector_.params().qe, M_PI * 9e-6, 0.85);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.stars[0].expected_e[c], 0.5 * rate[c], 1e-9 * rate[c]);
+}
+
+TEST_F(SkyRendererTest, BitIdenticalOnOneAndTwoThreads) {
+  RenderRequest one;
+  one.seed = 77;
+  one.threads = 1;
+  RenderRequest two = one;
+  two.threads = 2;
+  const SkyFrame a = renderer_.Render(scene_, one);
+  const SkyFrame b = renderer_.Render(scene_, two);
+  EXPECT_EQ(a.frame.dn.data, b.frame.dn.data);
+  EXPECT_EQ(a.expected_e.data, b.expected_e.data);
+  RenderRequest other = one;
+  other.seed = 78;
+  EXPECT_NE(renderer_.Render(scene_, other).frame.dn.data, a.frame.dn.data);
+}
+
+TEST_F(SkyRendererTest, WindowIsTheSamePixelsAsTheWholeFrame) {
+  RenderRequest full;
+  full.seed = 5;
+  const SkyFrame whole = renderer_.Render(scene_, full);
+  RenderRequest win = full;
+  win.window = {1151, 1040, 37, 45};  // odd origin: the Bayer phase must follow
+  const SkyFrame part = renderer_.Render(scene_, win);
+  ASSERT_EQ(part.frame.width(), 37);
+  EXPECT_EQ(part.frame.meta.origin_x_px, 1151);
+  for (int y = 0; y < 45; ++y) {
+    for (int x = 0; x < 37; ++x) {
+      ASSERT_EQ(part.frame.dn.at(x, y), whole.frame.dn.at(x + 1151, y + 1040));
+      ASSERT_EQ(part.expected_e.at(x, y), whole.expected_e.at(x + 1151, y + 1040));
+    }
+  }
+}
+
+TEST_F(SkyRendererTest, NoiseAroundAStarIsPoissonPlusRead) {
+  // Over many frames, one pixel's DN has mean g μ + b and variance
+  // g² (μ + σ_r²) + 1/12, μ the expected electrons (light + dark).
+  RenderRequest req;
+  req.window = {1260, 980, 24, 24};
+  const SkyFrame first = renderer_.Render(scene_, req);
+  const int n_frames = 400;
+  Image<double> sum(24, 24, 0.0), sum2(24, 24, 0.0);
+  for (int k = 0; k < n_frames; ++k) {
+    req.frame = static_cast<uint64_t>(k);
+    const SkyFrame f = renderer_.Render(scene_, req);
+    for (int i = 0; i < 24 * 24; ++i) {
+      sum.data[i] += f.frame.dn.data[i];
+      sum2.data[i] += static_cast<double>(f.frame.dn.data[i]) * f.frame.dn.data[i];
+    }
+  }
+  const auto& p = detector_.params();
+  int outliers = 0;
+  for (int i = 0; i < 24 * 24; ++i) {
+    const double mu = first.expected_e.data[i];
+    if (p.black_level_dn + p.gain_dn_per_e * mu > 4000) continue;  // clipped
+    const double mean = sum.data[i] / n_frames;
+    const double var_dn = p.gain_dn_per_e * p.gain_dn_per_e * (mu + p.read_noise_e * p.read_noise_e) + 1.0 / 12.0;
+    if (std::fabs(mean - (p.black_level_dn + p.gain_dn_per_e * mu)) > 3.0 * std::sqrt(var_dn / n_frames)) ++outliers;
+  }
+  // 3σ: 0.27% of 576 pixels expected outside (≈1.6); 8 would be a 5σ excess.
+  EXPECT_LE(outliers, 8);
+}
+
+}  // namespace
+}  // namespace starsim::sim
