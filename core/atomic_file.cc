@@ -25,10 +25,11 @@ void WriteFileAtomically(const fs::path& path,
     fs::remove(tmp, ec);
     throw;
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
+  std::error_code rename_error;
+  fs::rename(tmp, path, rename_error);
+  if (rename_error) {
     fs::remove(tmp, ec);
-    throw InputError(path.string(), "", "cannot rename the finished file into place: " + ec.message());
+    throw InputError(path.string(), "", "cannot rename the finished file into place: " + rename_error.message());
   }
 }
 
