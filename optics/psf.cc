@@ -69,6 +69,22 @@ PsfStamp GaussianPsf::Render(double x_px, double y_px, int channel) const {
   stamp.width = static_cast<int>(std::floor(x_px + rx)) - stamp.x0 + 1;
   stamp.height = static_cast<int>(std::floor(y_px + ry)) - stamp.y0 + 1;
   stamp.fraction.resize(static_cast<size_t>(stamp.width) * stamp.height);
+  if (s.rho == 0.0) {
+    // Separable: the pixel mass is the product of the 1-D masses.
+    std::vector<double> mass_x(stamp.width), mass_y(stamp.height);
+    for (int i = 0; i < stamp.width; ++i) {
+      mass_x[i] = NormalMass((stamp.x0 + i - x_px) / s.sigma_x_px, (stamp.x0 + i + 1 - x_px) / s.sigma_x_px);
+    }
+    for (int j = 0; j < stamp.height; ++j) {
+      mass_y[j] = NormalMass((stamp.y0 + j - y_px) / s.sigma_y_px, (stamp.y0 + j + 1 - y_px) / s.sigma_y_px);
+    }
+    for (int j = 0; j < stamp.height; ++j) {
+      for (int i = 0; i < stamp.width; ++i) {
+        stamp.fraction[static_cast<size_t>(j) * stamp.width + i] = mass_x[i] * mass_y[j];
+      }
+    }
+    return stamp;
+  }
   for (int j = 0; j < stamp.height; ++j) {
     const double py0 = stamp.y0 + j;
     for (int i = 0; i < stamp.width; ++i) {

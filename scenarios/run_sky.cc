@@ -135,6 +135,10 @@ void SkyPipeline::WriteFrame(const sim::SkyFrame& f, const std::filesystem::path
   if (o.png16) detector::WritePng16(out_dir / (stem + ".png"), f.frame.dn);
   if (o.preview) {
     detector::PreviewOptions preview;
+    // Black at the sky (median), white near the brightest stars: the noise
+    // floor stays dark and faint stars show.
+    preview.low_percentile = 50.0;
+    preview.high_percentile = 99.99;
     if (o.preview_markers) {
       for (const auto& s : f.stars) {
         if (s.expected_e[1] * 0.05 < 5.0 * scenario_.detector.read_noise_e) continue;  // mark visible stars only
