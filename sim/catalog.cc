@@ -21,6 +21,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Splits line at sep into fields (as many as fit); returns the number of
+// fields the line has, which may exceed fields.size().
+template <size_t N>
+int SplitFields(std::string_view line, char sep, std::array<std::string_view, N>& fields) {
+  int count = 0;
+  size_t start = 0;
+  while (true) {
+    const size_t at = line.find(sep, start);
+    const size_t end = at == std::string_view::npos ? line.size() : at;
+    if (count < static_cast<int>(N)) fields[count] = line.substr(start, end - start);
+    ++count;
+    if (at == std::string_view::npos) return count;
+    start = at + 1;
+  }
+}
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kRadPerDeg = kPi / 180.0;
 constexpr double kRadPerMas = kRadPerDeg / 3.6e6;
@@ -248,16 +264,7 @@ Catalog ParseStarsimCsv(std::string_view text, const std::string& source_name) {
       continue;
     }
     std::array<std::string_view, kCsvFields> fields;
-    int count = 0;
-    size_t start = 0;
-    while (true) {
-      const size_t comma = line.find(',', start);
-      const size_t end = comma == std::string_view::npos ? line.size() : comma;
-      if (count < kCsvFields) fields[count] = line.substr(start, end - start);
-      ++count;
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
+    const int count = SplitFields(line, ',', fields);
     if (count != kCsvFields) {
       ctx.Fail("expected 5 comma-separated fields, found " + std::to_string(count), line,
                std::string(kCsvHeader));
@@ -302,16 +309,7 @@ Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
     if (IsBlank(line)) continue;
     const RowContext ctx{source_name, cursor.number()};
     std::array<std::string_view, kHipMainFields> h;
-    int count = 0;
-    size_t start = 0;
-    while (true) {
-      const size_t bar = line.find('|', start);
-      const size_t end = bar == std::string_view::npos ? line.size() : bar;
-      if (count < kHipMainFields) h[count] = line.substr(start, end - start);
-      ++count;
-      if (bar == std::string_view::npos) break;
-      start = bar + 1;
-    }
+    const int count = SplitFields(line, '|', h);
     if (count != kHipMainFields) {
       ctx.Fail("expected 78 '|'-separated fields H0..H77, found " + std::to_string(count), line,
                "a hip_main.dat record (CDS I/239)");
