@@ -21,6 +21,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A catalog at J2000.0 with room for one star per line of text.
+Catalog EmptyCatalog(std::string name, std::string id_name, const std::string& source_name,
+                     std::string_view text) {
+  Catalog catalog;
+  catalog.name = std::move(name);
+  catalog.id_name = std::move(id_name);
+  catalog.epoch = "J2000.0";
+  catalog.source_path = source_name;
+  catalog.stars.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  return catalog;
+}
+
 // Splits line at sep into fields (as many as fit); returns the number of
 // fields the line has, which may exceed fields.size().
 template <size_t N>
@@ -242,12 +254,7 @@ Eigen::Vector3d UnitVectorFromRaDec(double ra_rad, double dec_rad) {
 }
 
 Catalog ParseStarsimCsv(std::string_view text, const std::string& source_name) {
-  Catalog catalog;
-  catalog.name = "starsim CSV catalog " + source_name;
-  catalog.id_name = "HIP";
-  catalog.epoch = "J2000.0";
-  catalog.source_path = source_name;
-  catalog.stars.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  Catalog catalog = EmptyCatalog("starsim CSV catalog " + source_name, "HIP", source_name, text);
 
   LineCursor cursor(text);
   std::string_view line;
@@ -296,12 +303,8 @@ Catalog LoadEmbeddedCatalog() {
 }
 
 Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
-  Catalog catalog;
-  catalog.name = "Hipparcos main catalogue (ESA 1997, CDS I/239), propagated to J2000.0";
-  catalog.id_name = "HIP";
-  catalog.epoch = "J2000.0";
-  catalog.source_path = source_name;
-  catalog.stars.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  Catalog catalog = EmptyCatalog(
+      "Hipparcos main catalogue (ESA 1997, CDS I/239), propagated to J2000.0", "HIP", source_name, text);
 
   LineCursor cursor(text);
   std::string_view line;
@@ -342,12 +345,8 @@ Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
 }
 
 Catalog ParseBsc5(std::string_view text, const std::string& source_name) {
-  Catalog catalog;
-  catalog.name = "Yale Bright Star Catalogue, 5th revised ed. (CDS V/50)";
-  catalog.id_name = "HR";
-  catalog.epoch = "J2000.0";
-  catalog.source_path = source_name;
-  catalog.stars.reserve(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  Catalog catalog =
+      EmptyCatalog("Yale Bright Star Catalogue, 5th revised ed. (CDS V/50)", "HR", source_name, text);
 
   // A record with a position reaches at least the end of Vmag.
   constexpr size_t kMinStarRecordBytes = 107;
