@@ -4,12 +4,14 @@ configure_file(embedded_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_sce
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/scenarios/version.h @ONLY)
 
 starsim_add_library(scenarios
-  SRCS scenario.cc run_sky.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cc
+  SRCS scenario.cc psf_section.cc detector_section.cc run_sky.cc ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cc
   PUBLIC_DEPS starsim::sim starsim::detector starsim::optics starsim::core yaml-cpp
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_include_directories(starsim_scenarios PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 # The starsim command links every library, so it lives at the top of the
 # dependency chain (here), not in sim/.
-add_executable(starsim starsim_main.cc)
+add_executable(starsim starsim_main.cc render_command.cc)
 target_link_libraries(starsim PRIVATE starsim::scenarios CLI11::CLI11 starsim_warnings)
+# Each command adds its own file here.
+# target_sources(starsim PRIVATE psf_map_command.cc)

@@ -1,0 +1,15 @@
+// Parsers of the scenario sections that each library's parameters live in
+// (scenarios/sections.h). One file per section so that the lens, detector
+// and other sections evolve independently.
+#pragma once
+
+#include "detector/detector_model.h"
+#include "scenarios/scenario.h"
+#include "scenarios/yaml_section.h"
+
+namespace starsim::scenarios {
+
+void ParsePsf(Section s, PsfSpec* p);                           // psf_section.cc
+void ParseDetector(Section s, detector::DetectorParams* d);     // detector_section.cc
+
+}  // namespace starsim::scenarios

@@ -1,0 +1,154 @@
+// Typed, range-checked reading of one YAML mapping (scenarios/yaml_section.h).
+//
+// Every scenario section parser reads through Section, so each bad value
+// names its file, full key path, value and accepted range, and any key a
+// parser never read is rejected as unknown.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/errors.h"
+
+namespace starsim::scenarios {
+
+// Reads one mapping, tracking which keys were used so unknown ones can be
+// rejected with their full path.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
+    if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) throw starsim::InputError(file_, path_.empty() ? "<top>" : path_, "must be a mapping");
+  }
+
+  bool Has(const std::string& key) const { return Get(key).IsDefined(); }
+
+  double Number(const std::string& key, double fallback, double min, double max,
+                bool min_open = false) {
+    const YAML::Node v = Get(key);
+    if (!v) return fallback;
+    double x;
+    if (!v.IsScalar() || !YAML::convert<double>::decode(v, x)) {
+      throw starsim::InputError(file_, Path(key), "not a number", Scalar(v), Range(min, max, min_open));
+    }
+    if (!std::isfinite(x) || x < min || x > max || (min_open && x == min)) {
+      throw starsim::InputError(file_, Path(key), "out of range", Scalar(v), Range(min, max, min_open));
+    }
+    return x;
+  }
+
+  int64_t Integer(const std::string& key, int64_t fallback, int64_t min, int64_t max) {
+    const YAML::Node v = Get(key);
+    if (!v) return fallback;
+    long long x;
+    if (!v.IsScalar() || !YAML::convert<long long>::decode(v, x)) {
+      throw starsim::InputError(file_, Path(key), "not an integer", Scalar(v),
+                       "integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    }
+    if (x < min || x > max) {
+      throw starsim::InputError(file_, Path(key), "out of range", Scalar(v),
+                       "integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    }
+    return x;
+  }
+
+  std::string Choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& choices) {
+    const YAML::Node v = Get(key);
+    if (!v) return fallback;
+    const std::string s = v.IsScalar() ? v.Scalar() : "<not a scalar>";
+    for (const auto& c : choices) if (s == c) return s;
+    std::string accepted;
+    for (const auto& c : choices) accepted += (accepted.empty() ? "" : ", ") + c;
+    throw starsim::InputError(file_, Path(key), "unknown value", s, "one of " + accepted);
+  }
+
+  std::string String(const std::string& key, const std::string& fallback) {
+    const YAML::Node v = Get(key);
+    if (!v) return fallback;
+    if (!v.IsScalar() || v.Scalar().empty()) throw starsim::InputError(file_, Path(key), "must be a non-empty string");
+    return v.Scalar();
+  }
+
+  std::vector<double> NumberList(const std::string& key, size_t count, double min, double max) {
+    const YAML::Node v = Get(key);
+    if (!v) return {};
+    if (!v.IsSequence() || v.size() != count) {
+      throw starsim::InputError(file_, Path(key), "must be a list of " + std::to_string(count) + " numbers");
+    }
+    std::vector<double> out;
+    for (size_t i = 0; i < count; ++i) {
+      double x;
+      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], x) || !std::isfinite(x) || x < min || x > max) {
+        throw starsim::InputError(file_, Path(key) + "[" + std::to_string(i) + "]", "out of range or not a number",
+                         v[i].IsScalar() ? v[i].Scalar() : "<not a scalar>", Range(min, max, false));
+      }
+      out.push_back(x);
+    }
+    return out;
+  }
+
+  std::vector<std::string> StringList(const std::string& key, const std::vector<std::string>& choices) {
+    const YAML::Node v = Get(key);
+    if (!v) return {};
+    if (!v.IsSequence()) throw starsim::InputError(file_, Path(key), "must be a list");
+    std::vector<std::string> out;
+    std::string accepted;
+    for (const auto& c : choices) accepted += (accepted.empty() ? "" : ", ") + c;
+    for (size_t i = 0; i < v.size(); ++i) {
+      const std::string s = v[i].IsScalar() ? v[i].Scalar() : "<not a scalar>";
+      bool ok = false;
+      for (const auto& c : choices) ok |= (s == c);
+      if (!ok) throw starsim::InputError(file_, Path(key) + "[" + std::to_string(i) + "]", "unknown value", s, "one of " + accepted);
+      out.push_back(s);
+    }
+    return out;
+  }
+
+  const std::string& file() const { return file_; }
+
+  Section Child(const std::string& key) {
+    return Section(Get(key), Path(key), file_);
+  }
+
+  // Throws for any key never read.
+  void RejectUnknown(const std::vector<std::string>& allowed) const {
+    if (!node_.IsDefined() || !node_.IsMap()) return;
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!ok.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw starsim::InputError(file_, Path(key), "unknown key", key, "keys here: " + list);
+      }
+    }
+  }
+
+ private:
+  // The value at key, or an undefined node when the key is absent or null
+  // (reads through a const node: yaml-cpp's non-const operator[] inserts).
+  YAML::Node Get(const std::string& key) const {
+    const YAML::Node& node = node_;
+    if (!node.IsDefined() || !node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node v = node[key];
+    if (!v.IsDefined() || v.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
+    return v;
+  }
+  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  static std::string Scalar(const YAML::Node& v) { return v.IsScalar() ? v.Scalar() : "<not a scalar>"; }
+  static std::string Range(double min, double max, bool min_open) {
+    return std::string(min_open ? "(" : "[") + FormatValue(min) + ", " + FormatValue(max) + "]";
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const std::string& file_;
+};
+
+}  // namespace starsim::scenarios
