@@ -28,6 +28,10 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CFITSIO REQUIRED IMPORTED_TARGET cfitsio)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(embree 3 REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 # The version and the source commit go into every truth file.
 execute_process(COMMAND git describe --always --dirty --tags

@@ -1,1 +1,2 @@
 starsim_add_test(random_test SRCS random_test.cc DEPS starsim::core)
+starsim_add_test(plot_test SRCS plot_test.cc DEPS starsim::core)

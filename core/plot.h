@@ -1,0 +1,60 @@
+// Plots as PNG files, drawn with PLplot's cairo driver (core/plot.h).
+//
+// Reports that a person would rather look at than read (photon-transfer
+// curves, centroid S-curves, PSF maps) are written through this one small
+// interface, so every plot in starsim has the same look: white background,
+// labelled axes, a legend, optional log axes. The PNG is written to a
+// temporary name and renamed (core/atomic_file.h), like every output.
+//
+// Example:
+//   starsim::plot::Figure fig{"Photon transfer", "mean signal (DN)", "variance (DN^2)"};
+//   fig.log_x = fig.log_y = true;
+//   fig.series.push_back({"G", x, y, starsim::plot::Style::kPoints});
+//   starsim::plot::WriteLinePlot("ptc.png", fig);
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace starsim::plot {
+
+enum class Style { kLine, kPoints, kLinePoints, kDashed };
+
+struct Series {
+  std::string label;       // legend text; empty = not in the legend
+  std::vector<double> x, y;
+  Style style = Style::kLinePoints;
+  int color = -1;          // index into the palette; -1 = next colour
+};
+
+struct Figure {
+  std::string title, x_label, y_label;
+  std::vector<Series> series;
+  bool log_x = false, log_y = false;   // non-positive values are dropped on a log axis
+  // Axis ranges; when min >= max the range is taken from the data.
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+  int width_px = 900, height_px = 650;
+};
+
+// A line/scatter plot with a legend.
+void WriteLinePlot(const std::string& path, const Figure& figure);
+
+// A map of values on a regular grid (row-major, width × height cells
+// spanning [x_min, x_max] × [y_min, y_max], y growing downwards like an
+// image), with a colour bar. Non-finite cells are drawn grey.
+struct Map {
+  std::string title, x_label, y_label, value_label;
+  int width = 0, height = 0;
+  std::vector<double> values;
+  double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
+  double value_min = 0, value_max = 0;  // colour range; min >= max = from the data
+  int width_px = 900, height_px = 700;
+};
+
+void WriteMapPlot(const std::string& path, const Map& map);
+
+// Several maps side by side in one PNG (e.g. σx, σy, ρxy across the field).
+void WriteMapPanel(const std::string& path, const std::vector<Map>& maps, int width_px = 1800,
+                   int height_px = 600);
+
+}  // namespace starsim::plot

@@ -1,0 +1,1 @@
+# Calibration tests: each test one line.
