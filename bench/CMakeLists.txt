@@ -1,2 +1,6 @@
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE starsim::scenarios benchmark::benchmark starsim_warnings)
+add_executable(detector_bench detector_bench.cc)
+target_link_libraries(detector_bench PRIVATE starsim::scenarios benchmark::benchmark starsim_warnings)
+add_executable(lab_bench lab_bench.cc)
+target_link_libraries(lab_bench PRIVATE starsim::scenarios benchmark::benchmark starsim_warnings)

@@ -1,6 +1,11 @@
 # Helpers shared by every folder: one library per top folder, one warnings target.
 
 add_library(starsim_warnings INTERFACE)
+# Bit-identical output on every machine: never let the compiler fuse a*b+c
+# into an FMA on one target and not on another. -fno-trapping-math only
+# drops the promise to keep floating-point exception flags exact (nothing
+# reads them), which lets branch-free selects vectorise; values are unchanged.
+target_compile_options(starsim_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off -fno-trapping-math>)
 target_compile_options(starsim_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 if(STARSIM_WERROR)

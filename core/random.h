@@ -26,6 +26,9 @@ enum class Stream : uint64_t {
   kShotNoise = 1,
   kReadNoise = 2,
   kDarkCurrent = 3,
+  kRowNoise = 4,       // temporal 1/f row offsets
+  kColumnNoise = 5,    // temporal 1/f column offsets
+  kPixelNoise = 6,     // the detector's per-pixel words (core/batch_random.h)
   kSensorFixedPattern = 16,  // keyed by the sensor serial, not the frame seed
   kScenarioSampling = 32,
 };

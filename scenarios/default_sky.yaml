@@ -25,15 +25,18 @@ camera:
 psf:
   model: gaussian
   defocus_um: 20.0          # the thesis defocuses: sigma ~ 1.2 px, a star covers ~5x5 pixels
-detector:
+detector:                   # thesis prototype, MT9P031 class; sources in docs/detector.md
   bayer: GRBG
   adc_bits: 12
-  gain_dn_per_e: 0.5
-  full_well_e: 8000
+  gain_dn_per_e: 0.618      # (4095 - 100) DN over the full well
+  full_well_e: 6457         # MT9P031 SNR_max 38.1 dB
   black_level_dn: 100
-  read_noise_e: 5.0
-  dark_current_e_per_s: 12.0
+  read_noise_e: 2.0         # MT9P031 dynamic range 70.1 dB
+  dark_current_e_per_s: 10.8  # thesis 3.3: dark level grows 6 DN from 0.1 to 1 s
   temperature_c: 20.0
+  prnu_fraction: 0.0067     # thesis Table 3.1: 11.8 DN of FPN removed at ~1750 DN
+  dsnu_e_per_s: 3.0
+  hot_pixel_fraction: 1.0e-4
 output:
   prefix: frame
   formats: [fits, exr, png16, preview, truth]

@@ -20,7 +20,7 @@ class SkyRendererTest : public ::testing::Test {
         camera_(optics::CameraParams{}),
         psf_({optics::BivariateNormal{1.3, 1.3, 0.0}, optics::BivariateNormal{1.2, 1.2, 0.0},
               optics::BivariateNormal{1.1, 1.1, 0.0}}),
-        detector_(detector::DetectorParams{}),
+        detector_(detector::DetectorParams{}.WithoutFixedPattern()),
         renderer_(catalog_, index_, camera_, psf_, detector_) {
     scene_.attitude = Attitude::FromRaDecRoll(83.8 * kDeg, -1.0 * kDeg, 180 * kDeg);
     scene_.exposure_s = 0.5;
