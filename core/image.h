@@ -4,6 +4,7 @@
 // coordinates (x + 0.5, y + 0.5) (docs/conventions.md).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

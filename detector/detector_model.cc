@@ -258,7 +258,9 @@ Frame DetectorModel::Expose(const Image<float>& light_e, const ExposureRequest& 
 }
 
 Frame DetectorModel::ExposeDark(int width, int height, const ExposureRequest& r) const {
-  return ExposeDark(width, height, r, nullptr);
+  Frame frame = ExposeDark(width, height, r, nullptr);
+  frame.meta.extra["image_type"] = "dark";
+  return frame;
 }
 
 Frame DetectorModel::ExposeDark(int width, int height, const ExposureRequest& request,
