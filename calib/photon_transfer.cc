@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -326,6 +327,7 @@ void WritePhotonTransferReport(const PhotonTransferResult& r, const std::string&
   j["flat_exposure_s"] = r.flat_exposure_s;
   plot::Figure fig{"Photon transfer (EMVA 1288)", "mean signal above dark (DN)", "temporal variance above dark (DN^2)"};
   fig.log_x = fig.log_y = true;
+  fig.legend_top_left = true;  // the curve rises to the right
   int color = 0;
   for (const auto& ch : r.channels) {
     plot::Series pts{ch.channel, {}, {}, plot::Style::kPoints, color};
@@ -335,9 +337,13 @@ void WritePhotonTransferReport(const PhotonTransferResult& r, const std::string&
       pts.x.push_back(p.mean_dn);
       pts.y.push_back(p.variance_dn2);
     }
-    const double x_max = ch.points.empty() ? 1.0 : ch.points.back().mean_dn;
+    double x_max = 1.0;
+    for (const auto& p : ch.points) x_max = std::max(x_max, p.mean_dn);
     fig.series.push_back(pts);
-    fig.series.push_back({ch.channel + ": K = " + FormatValue(ch.gain_dn_per_e) + " DN/e-",
+    char label[96];
+    std::snprintf(label, sizeof label, "%s fit: K = %.4f DN/e-, read noise %.2f e-", ch.channel.c_str(), ch.gain_dn_per_e,
+                  ch.read_noise_e);
+    fig.series.push_back({label,
                           {x_max * 1e-3, x_max}, {ch.gain_dn_per_e * x_max * 1e-3, ch.gain_dn_per_e * x_max},
                           plot::Style::kDashed, color});
     ++color;

@@ -118,8 +118,9 @@ void DrawLegend(const Figure& f, const std::vector<int>& colors) {
   }
   if (opts.empty()) return;
   PLFLT legend_w, legend_h;
-  pllegend(&legend_w, &legend_h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE,
-           0.02, 0.02, 0.08, 0, 1, 1, 0, 0, static_cast<PLINT>(opts.size()), opts.data(), 1.0, 0.8, 2.0, 1.0,
+  const PLINT side = f.legend_top_left ? PL_POSITION_LEFT : PL_POSITION_RIGHT;
+  pllegend(&legend_w, &legend_h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_TOP | side | PL_POSITION_INSIDE,
+           0.02, 0.02, 0.08, 0, 1, 1, 0, 0, static_cast<PLINT>(opts.size()), opts.data(), 1.0, 0.8, 2.0, 0.0,
            text_colors.data(), texts.data(), nullptr, nullptr, nullptr, nullptr, line_colors.data(),
            line_styles.data(), line_widths.data(), symbol_colors.data(), symbol_scales.data(),
            symbol_numbers.data(), symbols.data());

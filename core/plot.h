@@ -14,6 +14,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace starsim::plot {
@@ -28,9 +29,13 @@ struct Series {
 };
 
 struct Figure {
+  Figure() = default;
+  Figure(std::string title_text, std::string x_text, std::string y_text)
+      : title(std::move(title_text)), x_label(std::move(x_text)), y_label(std::move(y_text)) {}
   std::string title, x_label, y_label;
   std::vector<Series> series;
   bool log_x = false, log_y = false;   // non-positive values are dropped on a log axis
+  bool legend_top_left = false;        // default: top right
   // Axis ranges; when min >= max the range is taken from the data.
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
   int width_px = 900, height_px = 650;

@@ -121,17 +121,23 @@ std::shared_ptr<const FixedPattern> BuildPattern(const DetectorParams& p, int wi
   const CounterRng rng(p.sensor_serial, Stream::kSensorFixedPattern);
   const LogNormal dark(p.dark_current_e_per_s, p.dsnu_e_per_s);
   const double log_hot_lo = std::log(p.hot_pixel_min_e_per_s), log_hot_hi = std::log(p.hot_pixel_max_e_per_s);
+  // Four words per pixel from the batch generator keyed by the serial:
+  // PRNU normal, dark-current normal, hot-pixel test, hot-pixel amplitude.
+  const ZigguratNormal& zig = ZigguratNormal::Get();
+  const uint32_t stream = static_cast<uint32_t>(Stream::kSensorFixedPattern);
   ParallelFor(height, ResolveThreadCount(0), [&](int64_t y0, int64_t y1) {
+    PhiloxWords words;
     for (int64_t y = y0; y < y1; ++y) {
+      const uint64_t row = static_cast<uint64_t>(y) * width;
+      Philox4x32Rows(p.sensor_serial, stream, 0, kPrnuMap, row, static_cast<size_t>(width), &words);
       for (int x = 0; x < width; ++x) {
-        const uint64_t pixel = static_cast<uint64_t>(y) * width + x;
-        auto prnu = rng.At(0, kPrnuMap, pixel);
-        fp->prnu_gain.at(x, static_cast<int>(y)) = static_cast<float>(1.0 + p.prnu_fraction * prnu.Normal());
-        auto d = rng.At(0, kDarkMap, pixel);
-        double rate = p.dark_current_e_per_s > 0 ? std::exp(dark.mu + dark.sigma * d.Normal()) : 0.0;
-        auto hot = rng.At(0, kHotMap, pixel);
-        if (hot.Uniform() < p.hot_pixel_fraction) {
-          rate = std::exp(log_hot_lo + (log_hot_hi - log_hot_lo) * hot.Uniform());
+        const uint64_t pixel = row + x;
+        LazyDrawSequence fallback(rng, 0, kDarkMap, pixel);
+        fp->prnu_gain.at(x, static_cast<int>(y)) =
+            static_cast<float>(1.0 + p.prnu_fraction * zig.Sample(words.w0[x], fallback));
+        double rate = p.dark_current_e_per_s > 0 ? std::exp(dark.mu + dark.sigma * zig.Sample(words.w1[x], fallback)) : 0.0;
+        if ((words.w2[x] + 0.5) * 0x1.0p-32 < p.hot_pixel_fraction) {
+          rate = std::exp(log_hot_lo + (log_hot_hi - log_hot_lo) * (words.w3[x] + 0.5) * 0x1.0p-32);
           fp->hot[pixel] = 1;
         }
         fp->dark_e_per_s.at(x, static_cast<int>(y)) = static_cast<float>(rate);

@@ -183,5 +183,49 @@ TEST_F(StarsimCommand, HelpAndAWindowRender) {
   }
 }
 
+// --- Detector parameters and calibration-frame commands ----------------------
+
+TEST_F(StarsimCommand, BadDetectorParameterNamesKeyAndRange) {
+  for (const auto& [yaml, message] : std::vector<std::pair<std::string, std::string>>{
+           {"detector:\n  read_noise_e: -1\n", "detector.read_noise_e: out of range (got -1; accepted: [0, 10000])"},
+           {"detector:\n  gain_dn_per_e: 0\n", "detector.gain_dn_per_e: out of range (got 0; accepted: (0, 1000])"},
+           {"detector:\n  full_well_e: 0\n", "detector.full_well_e: out of range (got 0; accepted: (0, 10000000])"},
+           {"detector:\n  adc_bits: 17\n", "detector.adc_bits: out of range (got 17; accepted: integer in [1, 16])"},
+           {"detector:\n  temperature_c: 90\n", "detector.temperature_c: out of range (got 90; accepted: [-30, 70])"},
+           {"detector:\n  bayer: RGBW\n", "detector.bayer: unknown value (got RGBW; accepted: one of GRBG, RGGB, GBRG, BGGR, MONO)"}}) {
+    const auto path = Write("s.yaml", yaml);
+    EXPECT_EQ(Run("render " + path.string() + " -o " + (dir_ / "out").string()), 2) << yaml;
+    EXPECT_THAT(stderr_, HasSubstr(path.string() + ": " + message));
+    EXPECT_TRUE(OutputEmpty(dir_ / "out"));
+  }
+}
+
+TEST_F(StarsimCommand, DarkFramesOutsideTheTemperatureRangeAreRefused) {
+  EXPECT_EQ(Run("frames dark -o " + (dir_ / "out").string() + " --temperature-c 85 --count 1 --window 0 0 8 8"), 2);
+  EXPECT_THAT(stderr_, HasSubstr("temperature_c: outside the detector model's validity (got 85; accepted: [-30, 70] °C)"));
+  EXPECT_TRUE(OutputEmpty(dir_ / "out"));
+}
+
+TEST_F(StarsimCommand, FramesThenPhotonTransferFromFits) {
+  const std::string out = (dir_ / "frames").string(), win = " --window 1200 900 64 64";
+  for (const char* t : {"0.1", "0.5", "1", "2"}) {
+    ASSERT_EQ(Run(std::string("frames dark -o ") + out + " --count 2 --exposure-s " + t + win), 0) << stderr_;
+  }
+  for (int level = 1; level <= 10; ++level) {
+    ASSERT_EQ(Run("frames flat -o " + out + " --count 2 --exposure-s 0.1 --rate-e-per-s " +
+                  std::to_string(level * 11000) + " --first-frame " + std::to_string(100 * level) + win),
+              0)
+        << stderr_;
+  }
+  ASSERT_EQ(Run("ptc " + out + " -o " + (dir_ / "report").string()), 0) << stderr_;
+  for (const char* f : {"ptc.png", "ptc.csv", "ptc.json"}) EXPECT_TRUE(fs::exists(dir_ / "report" / f)) << f;
+  // A directory with only darks: a clear message, no report.
+  const std::string darks_only = (dir_ / "darks").string();
+  ASSERT_EQ(Run("frames dark -o " + darks_only + " --count 2" + win), 0);
+  EXPECT_EQ(Run("ptc " + darks_only + " -o " + (dir_ / "report2").string()), 2);
+  EXPECT_THAT(stderr_, HasSubstr("flat frames: none found"));
+  EXPECT_FALSE(fs::exists(dir_ / "report2" / "ptc.json"));
+}
+
 }  // namespace
 }  // namespace starsim::scenarios
