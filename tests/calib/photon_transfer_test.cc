@@ -73,6 +73,12 @@ Simulated Simulate(DetectorParams p) {
   return s;
 }
 
+// The default camera's stacks, simulated once for the tests that share them.
+const Simulated& DefaultCamera() {
+  static const Simulated sim = Simulate(DetectorParams{});
+  return sim;
+}
+
 void ExpectRecovers(const Simulated& sim) {
   const PhotonTransferResult r = AnalysePhotonTransfer(sim.input);
   const DetectorParams& p = sim.truth;
@@ -113,7 +119,7 @@ void ExpectRecovers(const Simulated& sim) {
 }
 
 TEST(PhotonTransfer, RecoversTheDefaultCameraInEveryChannel) {
-  ExpectRecovers(Simulate(DetectorParams{}));
+  ExpectRecovers(DefaultCamera());
 }
 
 TEST(PhotonTransfer, RecoversAHigherGainNoisierCamera) {
@@ -128,7 +134,7 @@ TEST(PhotonTransfer, RecoversAHigherGainNoisierCamera) {
 }
 
 TEST(PhotonTransfer, WritesCurveResultsAndPlot) {
-  const Simulated sim = Simulate(DetectorParams{});
+  const Simulated& sim = DefaultCamera();
   const auto dir = std::filesystem::temp_directory_path() / ("starsim_ptc_" + std::to_string(::getpid()));
   WritePhotonTransferReport(AnalysePhotonTransfer(sim.input), dir.string());
   EXPECT_TRUE(std::filesystem::file_size(dir / "ptc.png") > 1000);
@@ -138,7 +144,7 @@ TEST(PhotonTransfer, WritesCurveResultsAndPlot) {
 }
 
 TEST(PhotonTransfer, RejectsTooFewLevelsAndMismatchedFrames) {
-  Simulated sim = Simulate(DetectorParams{});
+  const Simulated& sim = DefaultCamera();
   PhotonTransferInput few = sim.input;
   few.flat_levels.resize(5);
   EXPECT_THROW(AnalysePhotonTransfer(few), InputError);
