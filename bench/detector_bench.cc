@@ -95,8 +95,9 @@ void BM_FullChain(benchmark::State& state) {
   const Image<float>& light = flat ? flat_light : SkyLight();
   ExposureRequest r = OneCoreRequest();
   det.Pattern(kWidth, kHeight);  // the fixed maps are built once per sensor, not per frame
+  starsim::detector::Frame f;     // one buffer for every frame, like the floor kernel's
   for (auto _ : state) {
-    auto f = det.Expose(light, r);
+    det.ExposeInto(light, r, &f);
     ++r.frame;
     benchmark::DoNotOptimize(f.dn.data.data());
   }

@@ -239,13 +239,16 @@ void ExposeRow(const DetectorParams& p, const FixedPattern& fp, const FrameConst
   Philox4x32Rows(r.seed, static_cast<uint32_t>(Stream::kPixelNoise), r.trial, r.frame, sensor_row + r.origin_x_px,
                  static_cast<size_t>(width), &words);
   const ZigguratNormal& zig = ZigguratNormal::Get();
+  const PoissonTables& tables = PoissonTables::Get();
   const CounterRng fallback_rng(r.seed, Stream::kShotNoise);
   const double row_offset = fc.row_offset_e[sy];
   for (int x = 0; x < width; ++x) {
     const int sx = x + r.origin_x_px;
     LazyDrawSequence fallback(fallback_rng, r.trial, r.frame, sensor_row + sx);
     const double mean = mean_e[x];
-    double n_e = static_cast<double>(PoissonFromWords(mean, exp_neg[x], words.w0[x], words.w1[x], fallback));
+    double n_e = mean < PoissonTables::kMaxTableMean
+                     ? static_cast<double>(tables.Sample(mean, exp_neg[x], words.w0[x], words.w1[x]))
+                     : static_cast<double>(fallback.Get().Poisson(mean));
     n_e = std::min(n_e, fc.full_well_e);
     n_e -= fc.nonlinearity_per_e * n_e * n_e;
     double signal_e = n_e + row_offset + fc.column_offset_e[sx];
@@ -260,17 +263,24 @@ void ExposeRow(const DetectorParams& p, const FixedPattern& fp, const FrameConst
 }  // namespace
 
 Frame DetectorModel::Expose(const Image<float>& light_e, const ExposureRequest& r) const {
-  return ExposeDark(light_e.width, light_e.height, r, &light_e);
+  Frame frame;
+  ExposeInto(light_e.width, light_e.height, r, &light_e, &frame);
+  return frame;
+}
+
+void DetectorModel::ExposeInto(const Image<float>& light_e, const ExposureRequest& r, Frame* frame) const {
+  ExposeInto(light_e.width, light_e.height, r, &light_e, frame);
 }
 
 Frame DetectorModel::ExposeDark(int width, int height, const ExposureRequest& r) const {
-  Frame frame = ExposeDark(width, height, r, nullptr);
+  Frame frame;
+  ExposeInto(width, height, r, nullptr, &frame);
   frame.meta.extra["image_type"] = "dark";
   return frame;
 }
 
-Frame DetectorModel::ExposeDark(int width, int height, const ExposureRequest& request,
-                                const Image<float>* light_e) const {
+void DetectorModel::ExposeInto(int width, int height, const ExposureRequest& request, const Image<float>* light_e,
+                               Frame* out) const {
   const DetectorParams& p = params_;
   ExposureRequest r = request;
   if (r.sensor_width_px == 0) r.sensor_width_px = width;
@@ -308,8 +318,10 @@ Frame DetectorModel::ExposeDark(int width, int height, const ExposureRequest& re
     for (int i = 0; i < r.sensor_width_px; ++i) fc.column_offset_e[i] += p.column_noise_e * cols[i];
   }
 
-  Frame frame;
-  frame.dn = Image<uint16_t>(width, height);
+  Frame& frame = *out;
+  // Reuse the caller's buffer: first-touching a fresh 10 MB frame costs
+  // more page faults than the noise itself (docs/performance.md).
+  if (frame.dn.width != width || frame.dn.height != height) frame.dn = Image<uint16_t>(width, height);
   frame.meta = MakeMetadata(p, r, t_c, fc.black_dn);
   ParallelFor(height, ResolveThreadCount(r.threads), [&](int64_t y0, int64_t y1) {
     PhiloxWords words;
@@ -320,7 +332,6 @@ Frame DetectorModel::ExposeDark(int width, int height, const ExposureRequest& re
                 frame.dn.data.data() + static_cast<size_t>(y) * width);
     }
   });
-  return frame;
 }
 
 }  // namespace starsim::detector

@@ -135,6 +135,9 @@ class DetectorModel {
   // Digitises the expected electrons from light per pixel of a window
   // (noiseless, before dark current) into a frame with its metadata.
   Frame Expose(const Image<float>& light_e, const ExposureRequest& request) const;
+  // The same into a caller's frame, reusing its pixel buffer when the size
+  // matches (for loops over many frames).
+  void ExposeInto(const Image<float>& light_e, const ExposureRequest& request, Frame* frame) const;
   // A dark frame (shutter closed) of the window request describes.
   Frame ExposeDark(int width_px, int height_px, const ExposureRequest& request) const;
 
@@ -151,7 +154,8 @@ class DetectorModel {
 
  private:
   struct Cache;
-  Frame ExposeDark(int width_px, int height_px, const ExposureRequest& request, const Image<float>* light_e) const;
+  void ExposeInto(int width_px, int height_px, const ExposureRequest& request, const Image<float>* light_e,
+                  Frame* frame) const;
   DetectorParams params_;
   std::shared_ptr<Cache> cache_;
 };
