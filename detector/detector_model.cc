@@ -262,6 +262,25 @@ void ExposeRow(const DetectorParams& p, const FixedPattern& fp, const FrameConst
 
 }  // namespace
 
+Image<float> DetectorModel::ExpectedElectrons(const Image<float>& light_e, const ExposureRequest& request) const {
+  ExposureRequest r = request;
+  if (r.sensor_width_px == 0) r.sensor_width_px = light_e.width;
+  if (r.sensor_height_px == 0) r.sensor_height_px = light_e.height;
+  const FixedPattern& fp = Pattern(r.sensor_width_px, r.sensor_height_px);
+  const double dark_scale_s = r.exposure_s * DarkScale(r.temperature_c.value_or(params_.temperature_c));
+  const auto& ob = params_.optical_black;
+  Image<float> mean(light_e.width, light_e.height);
+  for (int y = 0; y < light_e.height; ++y) {
+    for (int x = 0; x < light_e.width; ++x) {
+      const int sx = x + r.origin_x_px, sy = y + r.origin_y_px;
+      const bool masked = ob.Contains(sx, sy, r.sensor_width_px, r.sensor_height_px);
+      const double light = masked ? 0.0 : static_cast<double>(fp.prnu_gain.at(sx, sy)) * light_e.at(x, y);
+      mean.at(x, y) = static_cast<float>(light + static_cast<double>(fp.dark_e_per_s.at(sx, sy)) * dark_scale_s);
+    }
+  }
+  return mean;
+}
+
 Frame DetectorModel::Expose(const Image<float>& light_e, const ExposureRequest& r) const {
   Frame frame;
   ExposeInto(light_e.width, light_e.height, r, &light_e, &frame);

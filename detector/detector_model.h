@@ -141,6 +141,11 @@ class DetectorModel {
   // A dark frame (shutter closed) of the window request describes.
   Frame ExposeDark(int width_px, int height_px, const ExposureRequest& request) const;
 
+  // The noiseless mean electrons of each pixel of a window before the full
+  // well: K(a,b) · light + d(a,b) · t · 2^((T − T_ref)/T_double), with the
+  // optical-black border dark — the truth behind a frame.
+  Image<float> ExpectedElectrons(const Image<float>& light_e, const ExposureRequest& request) const;
+
   // Mean dark electrons per pixel (the map's mean, hot pixels included).
   double DarkElectrons(double exposure_s) const;
   double DarkElectrons(double exposure_s, double temperature_c) const;

@@ -394,6 +394,29 @@ TEST(DetectorReproducibility, FramesAreBitIdenticalOnAnyThreadCountAndInAnyWindo
   EXPECT_NE(det.Expose(light, next).dn.data, one.dn.data);
 }
 
+TEST(DetectorChain, ExpectedElectronsAreTheMeanOfTheFrames) {
+  DetectorParams p = Quiet();
+  p.prnu_fraction = 0.05;
+  p.dark_current_e_per_s = 30;
+  p.dsnu_e_per_s = 10;
+  p.optical_black = {2, 0, 0, 0};
+  const DetectorModel det(p);
+  const Image<float> light(16, 8, 200.0f);
+  const ExposureRequest r = Request(16, 8);
+  const Image<float> mu = det.ExpectedElectrons(light, r);
+  std::vector<double> sum(16 * 8, 0.0);
+  const int frames = 400;
+  for (int k = 0; k < frames; ++k) {
+    const Frame f = det.Expose(light, Request(16, 8, k));
+    for (int i = 0; i < 16 * 8; ++i) sum[i] += f.dn.data[i] - 100.0;
+  }
+  for (int i = 0; i < 16 * 8; ++i) {
+    EXPECT_NEAR(sum[i] / frames, mu.data[i], 4 * std::sqrt((mu.data[i] + 1.0 / 12) / frames)) << i;
+  }
+  EXPECT_LT(mu.at(0, 0), 40.0f);   // optical black: dark only
+  EXPECT_GT(mu.at(5, 5), 180.0f);
+}
+
 TEST(DetectorParamsValidation, RejectsImpossibleValuesNamingKeyAndRange) {
   auto message = [](DetectorParams p) {
     try {
