@@ -245,6 +245,68 @@ TEST(DetectorNoise, RowFlickerNoiseHasOneOverFSpectrumAndIsTemporal) {
   }
 }
 
+// Pearson correlation of two equally long series.
+double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const Stats sa = Moments(a), sb = Moments(b);
+  double c = 0;
+  for (size_t i = 0; i < a.size(); ++i) c += (a[i] - sa.mean) * (b[i] - sb.mean);
+  return c / static_cast<double>(a.size() - 1) / std::sqrt(sa.var * sb.var);
+}
+
+TEST(DetectorNoise, ShotAndReadNoiseAreWhiteInSpaceAndTime) {
+  DetectorParams p = Quiet();
+  p.read_noise_e = 4.0;
+  const DetectorModel det(p);
+  const int w = 512, h = 512;
+  const Image<float> light(w, h, 50.0f);
+  const std::vector<double> f0 = ToDouble(det.Expose(light, Request(w, h, 0)));
+  const std::vector<double> f1 = ToDouble(det.Expose(light, Request(w, h, 1)));
+  // Under independence a sample correlation of n pairs has SD 1/√n.
+  const double se = 1.0 / std::sqrt(static_cast<double>(w * h));
+  EXPECT_NEAR(Correlation(f0, f1), 0.0, 4 * se);  // frame to frame
+  std::vector<double> left, right, up, down;
+  for (int y = 0; y + 1 < h; y += 2) {
+    for (int x = 0; x + 1 < w; x += 2) {
+      left.push_back(f0[y * w + x]), right.push_back(f0[y * w + x + 1]);
+      up.push_back(f0[y * w + x]), down.push_back(f0[(y + 1) * w + x]);
+    }
+  }
+  const double se_pairs = 1.0 / std::sqrt(static_cast<double>(left.size()));
+  EXPECT_NEAR(Correlation(left, right), 0.0, 4 * se_pairs);  // neighbours in a row
+  EXPECT_NEAR(Correlation(up, down), 0.0, 4 * se_pairs);     // neighbours in a column
+}
+
+TEST(DetectorNoise, ColumnFlickerNoiseIsSharedByAColumnAndChangesEveryFrame) {
+  DetectorParams p = Quiet();
+  p.column_noise_e = 2.0;
+  const DetectorModel det(p);
+  const int w = 512, h = 256;
+  auto column_means = [&](uint64_t frame) {
+    const Frame f = det.ExposeDark(w, h, Request(w, h, frame));
+    std::vector<double> cols(w, 0.0);
+    for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) cols[x] += f.dn.at(x, y) / static_cast<double>(h);
+    return cols;
+  };
+  // Column offsets of rms 2 e⁻ (gain 1): the column means' spread is
+  // σ_col² + (rounding 1/12)/h; the 1/f sequence has unit expected variance,
+  // but one realisation of a correlated sequence scatters, so compare the
+  // mean over 16 frames with a 4σ band from their spread.
+  std::vector<double> vars, corr_next;
+  std::vector<double> previous;
+  for (int k = 0; k < 16; ++k) {
+    const std::vector<double> cols = column_means(k);
+    vars.push_back(Moments(cols).var);
+    if (!previous.empty()) corr_next.push_back(Correlation(previous, cols));
+    previous = cols;
+  }
+  const Stats v = Moments(vars);
+  EXPECT_NEAR(v.mean, 4.0 + 1.0 / 12.0 / h, 4 * std::sqrt(v.var / 16));
+  // A new realisation each frame: frame-to-frame correlations average 0
+  // (their SE from their own spread; the sequences are correlated within).
+  const Stats c = Moments(corr_next);
+  EXPECT_NEAR(c.mean, 0.0, 4 * std::sqrt(c.var / static_cast<double>(c.n)));
+}
+
 TEST(DetectorNoise, FlickerSequenceHasUnitVarianceAndWhiteLimit) {
   // The values within a sequence are correlated, so the standard error of
   // the mean square comes from the spread of the per-sequence mean squares.
