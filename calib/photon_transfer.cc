@@ -108,17 +108,6 @@ StackStats Analyse(const std::vector<Frame>& stack, const PixelList& pixels) {
   return s;
 }
 
-// "l,r,t,b" from the frame's metadata, or no border.
-std::array<int, 4> OpticalBlack(const Frame& f) {
-  std::array<int, 4> b = {0, 0, 0, 0};
-  const auto it = f.meta.extra.find("optical_black_px");
-  if (it == f.meta.extra.end()) return b;
-  std::istringstream in(it->second);
-  char comma;
-  in >> b[0] >> comma >> b[1] >> comma >> b[2] >> comma >> b[3];
-  return b;
-}
-
 double Median(std::vector<double> v) {
   const size_t mid = v.size() / 2;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
@@ -129,14 +118,14 @@ double Median(std::vector<double> v) {
 // average of the longest dark exposure.
 std::vector<PixelList> ChannelPixels(const Frame& first, const std::vector<Frame>& longest_dark,
                                      std::vector<PixelList>* hot) {
-  const auto ob = OpticalBlack(first);
+  const detector::OpticalBlackBorder ob = detector::OpticalBlackOf(first.meta);
   const int sw = first.meta.sensor_width_px > 0 ? first.meta.sensor_width_px : first.width();
   const int sh = first.meta.sensor_height_px > 0 ? first.meta.sensor_height_px : first.height();
   std::vector<PixelList> all(detector::kNumChannels);
   for (int y = 0; y < first.height(); ++y) {
     for (int x = 0; x < first.width(); ++x) {
       const int sx = x + first.meta.origin_x_px, sy = y + first.meta.origin_y_px;
-      if (sx < ob[0] || sx >= sw - ob[1] || sy < ob[2] || sy >= sh - ob[3]) continue;
+      if (ob.Contains(sx, sy, sw, sh)) continue;
       all[static_cast<int>(first.ChannelOf(x, y))].push_back(y * first.width() + x);
     }
   }

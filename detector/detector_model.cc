@@ -179,8 +179,7 @@ FrameMetadata MakeMetadata(const DetectorParams& p, const ExposureRequest& r, do
   m.origin_y_px = r.origin_y_px;
   const auto& ob = p.optical_black;
   if (!ob.Empty()) {
-    m.extra["optical_black_px"] = std::to_string(ob.left_px) + "," + std::to_string(ob.right_px) + "," +
-                                  std::to_string(ob.top_px) + "," + std::to_string(ob.bottom_px);
+    m.extra["optical_black_px"] = FormatOpticalBlack(ob);
   }
   m.extra["sensor_serial"] = std::to_string(p.sensor_serial);
   return m;

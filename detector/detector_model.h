@@ -42,15 +42,6 @@
 
 namespace starsim::detector {
 
-// Masked rows and columns at the edges of the sensor grid.
-struct OpticalBlackBorder {
-  int left_px = 0, right_px = 0, top_px = 0, bottom_px = 0;
-  bool Contains(int x, int y, int width, int height) const {
-    return x < left_px || x >= width - right_px || y < top_px || y >= height - bottom_px;
-  }
-  bool Empty() const { return left_px == 0 && right_px == 0 && top_px == 0 && bottom_px == 0; }
-};
-
 struct DetectorParams {
   BayerPattern bayer = BayerPattern::kGRBG;
   int adc_bits = 12;

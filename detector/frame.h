@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -40,6 +41,30 @@ struct FrameMetadata {
   int origin_y_px = 0;
   std::map<std::string, std::string> extra;  // device controls, scenario hash, ...
 };
+
+// Masked rows and columns at the edges of the sensor grid.
+struct OpticalBlackBorder {
+  int left_px = 0, right_px = 0, top_px = 0, bottom_px = 0;
+  bool Contains(int x, int y, int width, int height) const {
+    return x < left_px || x >= width - right_px || y < top_px || y >= height - bottom_px;
+  }
+  bool Empty() const { return left_px == 0 && right_px == 0 && top_px == 0 && bottom_px == 0; }
+};
+
+// The border a frame's metadata records (meta.extra["optical_black_px"] =
+// "left,right,top,bottom"), or none.
+inline OpticalBlackBorder OpticalBlackOf(const FrameMetadata& meta) {
+  OpticalBlackBorder b;
+  const auto it = meta.extra.find("optical_black_px");
+  if (it != meta.extra.end()) {
+    std::sscanf(it->second.c_str(), "%d,%d,%d,%d", &b.left_px, &b.right_px, &b.top_px, &b.bottom_px);
+  }
+  return b;
+}
+inline std::string FormatOpticalBlack(const OpticalBlackBorder& b) {
+  return std::to_string(b.left_px) + "," + std::to_string(b.right_px) + "," + std::to_string(b.top_px) + "," +
+         std::to_string(b.bottom_px);
+}
 
 struct Frame {
   Image<uint16_t> dn;  // raw digital numbers, row-major

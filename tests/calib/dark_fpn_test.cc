@@ -1,0 +1,207 @@
+// Dark reference and Healey–Kondepudy gain map against the simulated
+// detector's truth (issue: detector calibration, acceptance 1 and 2).
+#include "calib/dark_fpn.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "detector/detector_model.h"
+#include "detector/frame_sources.h"
+
+namespace starsim::calib {
+namespace {
+
+using detector::DetectorModel;
+using detector::DetectorParams;
+using detector::ExposureRequest;
+using detector::Frame;
+
+constexpr int kSize = 192;
+
+ExposureRequest Request(double exposure_s, uint64_t frame) {
+  ExposureRequest r;
+  r.exposure_s = exposure_s;
+  r.seed = 77;
+  r.frame = frame;
+  r.sensor_width_px = kSize;
+  r.sensor_height_px = kSize;
+  return r;
+}
+
+TEST(DarkReference, ErrorIsTheTemporalNoiseOverRootN) {
+  DetectorParams p;
+  p.hot_pixel_fraction = 0;  // their shot noise would dominate the RMS
+  const DetectorModel det(p);
+  const int n_dark = 64;
+  DarkReferenceBuilder builder;
+  for (int k = 0; k < n_dark; ++k) builder.Add(det.ExposeDark(kSize, kSize, Request(1.0, k)));
+  const DarkReference ref = builder.Finish();
+  const Image<float> truth_e = det.ExpectedElectrons(Image<float>(kSize, kSize, 0.0f), Request(1.0, 0));
+  const double g = p.SystemGainDnPerE();
+  double err2 = 0, floor2 = 0;
+  for (size_t i = 0; i < truth_e.data.size(); ++i) {
+    const double truth_dn = p.black_level_dn + g * truth_e.data[i];
+    err2 += std::pow(ref.dark_dn.data[i] - truth_dn, 2);
+    // σ_temporal² = g² (μ_dark + σ_read²) + 1/12 per frame.
+    floor2 += (g * g * (truth_e.data[i] + p.read_noise_e * p.read_noise_e) + 1.0 / 12.0) / n_dark;
+  }
+  const double ratio = std::sqrt(err2 / floor2);
+  EXPECT_LT(ratio, 1.2);   // acceptance 2
+  EXPECT_GT(ratio, 0.9);   // and it is the temporal floor that limits it
+}
+
+TEST(DarkReference, OpticalBlackBorderTracksABiasChange) {
+  DetectorParams p;
+  p.optical_black = {8, 8, 8, 8};
+  p.black_level_drift_dn_per_c = 1.5;
+  const DetectorModel det(p);
+  DarkReferenceBuilder builder;
+  for (int k = 0; k < 32; ++k) builder.Add(det.ExposeDark(kSize, kSize, Request(0.5, k)));
+  const DarkReference ref = builder.Finish();
+  ExposureRequest warm = Request(0.5, 100);
+  warm.temperature_c = p.temperature_c + 4;  // bias +6 DN (dark current also grows 41%)
+  const Frame f = det.ExposeDark(kSize, kSize, warm);
+  const double ob = OpticalBlackMeanDn(f);
+  // The border sees the bias shift plus the (small) dark growth.
+  EXPECT_NEAR(ob - ref.ob_mean_dn, 6.0 + p.SystemGainDnPerE() * det.DarkElectrons(0.5) * (std::exp2(0.5) - 1), 0.3);
+  double resid = 0;
+  int n = 0;
+  for (int y = 8; y < kSize - 8; ++y) for (int x = 8; x < kSize - 8; ++x) resid += f.dn.at(x, y) - ref.DarkAt(x, y, ob), ++n;
+  // Without tracking the residual would be ≈ +6.4 DN; with it, the dark
+  // growth of the map's spread only.
+  EXPECT_NEAR(resid / n, 0.0, 0.3);
+}
+
+// Card positions: a mean level and a linear gradient that change each time
+// the camera is "repositioned" (section 3.3), through a lamp weighted R/G/B.
+struct Card {
+  double rate_e_per_s, gradient_x, gradient_y;
+};
+
+std::vector<Card> CardPositions(int n1, double full_well_e, double exposure_s) {
+  std::vector<Card> cards;
+  for (int i = 0; i < n1; ++i) {
+    const double angle = 2 * M_PI * i / n1;
+    cards.push_back({full_well_e * (0.35 + 0.2 * std::sin(3.0 * angle)) / exposure_s, 0.3 * std::cos(angle), 0.3 * std::sin(angle)});
+  }
+  return cards;
+}
+
+TEST(HealeyKondepudy, GainMapReachesItsStatisticalFloor) {
+  DetectorParams p;
+  p.prnu_fraction = 0.01;
+  p.hot_pixel_fraction = 0;
+  const DetectorModel det(p);
+  const double t = 0.1, g = p.SystemGainDnPerE();
+  const int n_dark = 32, n1 = 16, n2 = 4, W = 19;
+  DarkReferenceBuilder builder;
+  uint64_t frame = 0;
+  for (int k = 0; k < n_dark; ++k) builder.Add(det.ExposeDark(kSize, kSize, Request(t, frame++)));
+  const DarkReference ref = builder.Finish();
+  FpnEstimator fpn(ref, {W, 3.0});
+  const auto cards = CardPositions(n1, p.full_well_e, t);
+  const std::array<double, 3> lamp = {0.8, 1.0, 0.6};
+  std::vector<Image<float>> card_light;
+  for (const Card& c : cards) {
+    detector::FlatIllumination ill{c.rate_e_per_s, lamp, c.gradient_x, c.gradient_y, 0.0};
+    std::vector<Frame> frames;
+    for (int k = 0; k < n2; ++k) frames.push_back(detector::ExposeFlat(det, ill, kSize, kSize, Request(t, frame++)));
+    fpn.AddConfiguration(frames);
+    card_light.push_back(detector::FlatLightElectrons(ill, p.bayer, t, kSize, kSize, Request(t, 0)));
+  }
+  const Image<float> k_hat = fpn.Finish();
+  const auto& truth = det.Pattern(kSize, kSize);
+  const Image<float> dark_e = det.ExpectedElectrons(Image<float>(kSize, kSize, 0.0f), Request(t, 0));
+  // The floor, per pixel: the temporal error of each slope,
+  //   (σ_e/e)² = ([g²(K I + d + σ_r²) + 1/12]/n₂ + [g²(d + σ_r²) + 1/12]/n_dark) / (g K I)²,
+  // averaged over the n₁ positions (÷ n₁²), plus the window's own PRNU
+  // mean, which K̂ is relative to: σ_K²/N_W with N_W the same-colour pixels
+  // of the W × W window (90 R or B, 180 G for W = 19). Pixels within W/2 of
+  // the edge (truncated windows) are left out.
+  double err2 = 0, floor2 = 0;
+  int n = 0;
+  for (int y = W / 2; y < kSize - W / 2; ++y) {
+    for (int x = W / 2; x < kSize - W / 2; ++x) {
+      const size_t i = static_cast<size_t>(y) * kSize + x;
+      const double K = truth.prnu_gain.data[i], d = dark_e.data[i], r2 = p.read_noise_e * p.read_noise_e;
+      double temporal = 0;
+      for (const auto& light : card_light) {
+        const double ki = K * light.data[i];
+        const double var_e = (g * g * (ki + d + r2) + 1.0 / 12) / n2 + (g * g * (d + r2) + 1.0 / 12) / n_dark;
+        temporal += var_e / (g * ki) / (g * ki);
+      }
+      const bool green = detector::ChannelAt(p.bayer, x, y) == detector::Channel::kGreen;
+      floor2 += temporal / (n1 * n1) + p.prnu_fraction * p.prnu_fraction / (green ? 180.0 : 90.0);
+      err2 += std::pow(k_hat.data[i] - K, 2);
+      ++n;
+    }
+  }
+  const double rms = std::sqrt(err2 / n), floor = std::sqrt(floor2 / n);
+  RecordProperty("rms_khat_minus_k", std::to_string(rms));
+  RecordProperty("floor", std::to_string(floor));
+  EXPECT_LT(rms, 1.5 * floor) << "rms " << rms << " floor " << floor;  // acceptance 1
+  EXPECT_GT(rms, 0.9 * floor) << "rms " << rms << " floor " << floor;
+  std::printf("RMS(K_hat - K) = %.5f, statistical floor %.5f, ratio %.3f (PRNU %.3f)\n", rms, floor, rms / floor,
+              p.prnu_fraction);
+}
+
+TEST(HealeyKondepudy, CorrectionRemovesTheFixedPattern) {
+  DetectorParams p;
+  p.prnu_fraction = 0.01;
+  p.hot_pixel_fraction = 0;
+  const DetectorModel det(p);
+  const double t = 0.1;
+  DarkReferenceBuilder builder;
+  uint64_t frame = 0;
+  for (int k = 0; k < 32; ++k) builder.Add(det.ExposeDark(kSize, kSize, Request(t, frame++)));
+  const DarkReference ref = builder.Finish();
+  FpnEstimator fpn(ref);
+  for (const Card& c : CardPositions(16, p.full_well_e, t)) {
+    std::vector<Frame> frames;
+    detector::FlatIllumination ill{c.rate_e_per_s, {1, 1, 1}, c.gradient_x, c.gradient_y, 0.0};
+    for (int k = 0; k < 4; ++k) frames.push_back(detector::ExposeFlat(det, ill, kSize, kSize, Request(t, frame++)));
+    fpn.AddConfiguration(frames);
+  }
+  const Image<float> k_hat = fpn.Finish();
+  // An independent uniform flat averaged over 16 frames: its spatial spread
+  // before correction is PRNU plus temporal; after, mostly temporal.
+  detector::FlatIllumination uniform{p.full_well_e * 0.5 / t, {1, 1, 1}, 0, 0, 0};
+  Image<double> before(kSize, kSize, 0.0), after(kSize, kSize, 0.0);
+  for (int k = 0; k < 16; ++k) {
+    const Frame f = detector::ExposeFlat(det, uniform, kSize, kSize, Request(t, frame++));
+    const Image<float> c = CorrectFrame(f, ref, k_hat);
+    for (size_t i = 0; i < c.data.size(); ++i) before.data[i] += (f.dn.data[i] - ref.dark_dn.data[i]) / 16, after.data[i] += c.data[i] / 16;
+  }
+  auto spread = [](const Image<double>& im) {
+    double m = 0, v = 0;
+    for (double x : im.data) m += x;
+    m /= im.data.size();
+    for (double x : im.data) v += (x - m) * (x - m);
+    return std::sqrt(v / im.data.size());
+  };
+  const double g = p.SystemGainDnPerE(), mu_dn = g * p.full_well_e * 0.5;
+  const double temporal = std::sqrt(g * mu_dn / 16);  // shot noise of the 16-frame mean, DN
+  const double prnu = p.prnu_fraction * mu_dn;
+  EXPECT_NEAR(spread(before), std::hypot(prnu, temporal), 0.05 * std::hypot(prnu, temporal));
+  EXPECT_LT(spread(after), 1.25 * temporal);
+}
+
+TEST(HealeyKondepudy, RejectsBadOptionsAndTooFewPositions) {
+  const DetectorModel det(DetectorParams{});
+  DarkReferenceBuilder builder;
+  EXPECT_THROW(builder.Finish(), InputError);
+  builder.Add(det.ExposeDark(32, 32, Request(0.1, 0)));
+  builder.Add(det.ExposeDark(32, 32, Request(0.1, 1)));
+  EXPECT_THROW(builder.Add(det.ExposeDark(16, 16, Request(0.1, 2))), InputError);
+  EXPECT_THROW(builder.Add(det.ExposeDark(32, 32, Request(0.2, 3))), InputError);
+  const DarkReference ref = builder.Finish();
+  EXPECT_THROW(FpnEstimator(ref, {18, 3.0}), InputError);
+  FpnEstimator fpn(ref);
+  EXPECT_THROW(fpn.Finish(), InputError);
+}
+
+}  // namespace
+}  // namespace starsim::calib
