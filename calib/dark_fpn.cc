@@ -1,5 +1,6 @@
 #include "calib/dark_fpn.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -197,6 +198,62 @@ Image<float> CorrectFrame(const Frame& f, const DarkReference& dark, const Image
     }
   }
   return out;
+}
+
+std::vector<WindowVariation> WindowedVariation(const Image<double>& image, const detector::FrameMetadata& g,
+                                               int window_px) {
+  Image<double> squares(image.width, image.height);
+  for (size_t i = 0; i < image.data.size(); ++i) squares.data[i] = image.data[i] * image.data[i];
+  const Image<double> mean = SameColourBoxMean(image, g, window_px);
+  const Image<double> mean_sq = SameColourBoxMean(squares, g, window_px);
+  std::vector<double> sum(detector::kNumChannels, 0), sum2(detector::kNumChannels, 0);
+  std::vector<int64_t> n(detector::kNumChannels, 0);
+  const int half = window_px / 2;
+  for (int y = half; y < image.height - half; ++y) {
+    for (int x = half; x < image.width - half; ++x) {
+      const int c = static_cast<int>(detector::ChannelAt(g.bayer, x + g.origin_x_px, y + g.origin_y_px));
+      const double sigma = std::sqrt(std::max(0.0, mean_sq.at(x, y) - mean.at(x, y) * mean.at(x, y)));  // eq. 3.14
+      sum[c] += sigma, sum2[c] += sigma * sigma, ++n[c];
+    }
+  }
+  std::vector<WindowVariation> out;
+  for (int c = 0; c < detector::kNumChannels; ++c) {
+    if (n[c] < 2) continue;
+    const double m = sum[c] / n[c];
+    out.push_back({std::string(detector::ChannelName(static_cast<detector::Channel>(c))), m,
+                   std::sqrt(std::max(0.0, (sum2[c] - n[c] * m * m) / (n[c] - 1)))});
+  }
+  return out;
+}
+
+double CompactCalibration::Gain(size_t i) const {
+  return gain_bytes == 1 ? 1.0 + (static_cast<double>(gain[i]) - 128.0) / 1024.0
+                         : 1.0 + (static_cast<double>(gain[i]) - 32768.0) / 262144.0;
+}
+
+CompactCalibration Compact(const DarkReference& dark, const Image<float>& k_hat, double dark_step_dn, int gain_bytes) {
+  if (gain_bytes != 1 && gain_bytes != 2) {
+    throw InputError("detector calibration", "gain_bytes", "out of range", std::to_string(gain_bytes), "1 or 2");
+  }
+  if (!(dark_step_dn > 0)) throw InputError("detector calibration", "dark_step_dn", "out of range", FormatValue(dark_step_dn), "(0, inf)");
+  CompactCalibration c;
+  c.width = dark.dark_dn.width, c.height = dark.dark_dn.height;
+  c.dark_step_dn = dark_step_dn;
+  c.gain_bytes = gain_bytes;
+  c.dark_base_dn = std::floor(*std::min_element(dark.dark_dn.data.begin(), dark.dark_dn.data.end()));
+  c.dark.resize(dark.dark_dn.data.size());
+  c.gain.resize(k_hat.data.size());
+  for (size_t i = 0; i < c.dark.size(); ++i) {
+    const double code = std::nearbyint((dark.dark_dn.data[i] - c.dark_base_dn) / dark_step_dn);
+    c.dark_clipped += code > 255;
+    c.dark[i] = static_cast<uint8_t>(std::clamp(code, 0.0, 255.0));
+    const double scale = gain_bytes == 1 ? 1024.0 : 262144.0, zero = gain_bytes == 1 ? 128.0 : 32768.0;
+    const double max_code = gain_bytes == 1 ? 255.0 : 65535.0;
+    const double g = std::nearbyint((k_hat.data[i] - 1.0) * scale + zero);
+    c.gain_clipped += g < 0 || g > max_code;
+    c.gain[i] = static_cast<uint16_t>(std::clamp(g, 0.0, max_code));
+  }
+  return c;
 }
 
 }  // namespace starsim::calib

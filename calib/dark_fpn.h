@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/image.h"
@@ -93,5 +94,33 @@ Image<double> SameColourBoxMean(const Image<double>& values, const detector::Fra
 // pinned to zero when pin_negative).
 Image<float> CorrectFrame(const detector::Frame& frame, const DarkReference& dark, const Image<float>& k_hat,
                           bool pin_negative = false);
+
+// Windowed smoothness of eq. 3.14 per colour: σ_δ(a, b) = the RMS deviation
+// of the same-colour pixels of the W × W window around (a, b) from their
+// mean; summarised per colour as its mean and SD over the image (the two
+// columns of Table 3.1). Pixels within W/2 of the edge are left out.
+struct WindowVariation {
+  std::string channel;
+  double mean = 0, sd = 0;  // of σ_δ, in the image's units (DN)
+};
+std::vector<WindowVariation> WindowedVariation(const Image<double>& image, const detector::FrameMetadata& geometry,
+                                               int window_px);
+
+// The calibration in a compact fixed-point form (section 3.5.1): the dark
+// reference as one byte per pixel above a base, in steps of dark_step_dn,
+// and K̂ as one or two bytes per pixel around 1.
+struct CompactCalibration {
+  int width = 0, height = 0;
+  double dark_base_dn = 0, dark_step_dn = 0.5;
+  std::vector<uint8_t> dark;       // D̂_DC = base + step · code (255 = at or above the range: hot)
+  int gain_bytes = 1;              // 1: K̂ = 1 + (code − 128)/1024 (±12.5%); 2: 1 + (code − 32768)/2^18 (±12.5%)
+  std::vector<uint16_t> gain;
+  int64_t dark_clipped = 0, gain_clipped = 0;
+  double BytesPerPixel() const { return 1.0 + gain_bytes; }
+  double Dark(size_t i) const { return dark_base_dn + dark_step_dn * dark[i]; }
+  double Gain(size_t i) const;
+};
+
+CompactCalibration Compact(const DarkReference& dark, const Image<float>& k_hat, double dark_step_dn, int gain_bytes);
 
 }  // namespace starsim::calib

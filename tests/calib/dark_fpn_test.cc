@@ -187,6 +187,30 @@ TEST(HealeyKondepudy, CorrectionRemovesTheFixedPattern) {
   const double prnu = p.prnu_fraction * mu_dn;
   EXPECT_NEAR(spread(before), std::hypot(prnu, temporal), 0.05 * std::hypot(prnu, temporal));
   EXPECT_LT(spread(after), 1.25 * temporal);
+  // The Table 3.1 analog (eq. 3.14, W = 19): every colour gets smoother.
+  detector::FrameMetadata geometry;
+  geometry.bayer = p.bayer;
+  const auto table_before = WindowedVariation(before, geometry, 19), table_after = WindowedVariation(after, geometry, 19);
+  ASSERT_EQ(table_before.size(), 3u);
+  for (size_t c = 0; c < 3; ++c) {
+    std::printf("%s: window variation %.2f -> %.2f DN (sd %.2f -> %.2f)\n", table_before[c].channel.c_str(),
+                table_before[c].mean, table_after[c].mean, table_before[c].sd, table_after[c].sd);
+    EXPECT_LT(table_after[c].mean, 0.85 * table_before[c].mean) << table_before[c].channel;
+  }
+  // Compact storage (section 3.5.1): one byte of dark, one of gain; the
+  // rounding adds step/√12 of error.
+  const CompactCalibration compact = Compact(ref, k_hat, 0.5, 1);
+  EXPECT_EQ(compact.BytesPerPixel(), 2.0);
+  double dark_err2 = 0, gain_err2 = 0;
+  for (size_t i = 0; i < k_hat.data.size(); ++i) {
+    dark_err2 += std::pow(compact.Dark(i) - ref.dark_dn.data[i], 2);
+    gain_err2 += std::pow(compact.Gain(i) - k_hat.data[i], 2);
+  }
+  const double n = static_cast<double>(k_hat.data.size());
+  EXPECT_NEAR(std::sqrt(dark_err2 / n), 0.5 / std::sqrt(12.0), 0.01);
+  EXPECT_NEAR(std::sqrt(gain_err2 / n), 1.0 / 1024 / std::sqrt(12.0), 2e-5);
+  EXPECT_EQ(compact.dark_clipped, 0);
+  EXPECT_EQ(compact.gain_clipped, 0);
 }
 
 TEST(HealeyKondepudy, RejectsBadOptionsAndTooFewPositions) {
