@@ -226,6 +226,12 @@ std::vector<WindowVariation> WindowedVariation(const Image<double>& image, const
   return out;
 }
 
+double CompactCalibration::Dark(size_t i) const {
+  if (dark[i] < 255) return dark_base_dn + dark_step_dn * dark[i];
+  const auto it = std::lower_bound(dark_exceptions.begin(), dark_exceptions.end(), std::pair<uint32_t, float>{static_cast<uint32_t>(i), -INFINITY});
+  return it != dark_exceptions.end() && it->first == i ? it->second : dark_base_dn + dark_step_dn * 255;
+}
+
 double CompactCalibration::Gain(size_t i) const {
   return gain_bytes == 1 ? 1.0 + (static_cast<double>(gain[i]) - 128.0) / 1024.0
                          : 1.0 + (static_cast<double>(gain[i]) - 32768.0) / 262144.0;
@@ -245,7 +251,7 @@ CompactCalibration Compact(const DarkReference& dark, const Image<float>& k_hat,
   c.gain.resize(k_hat.data.size());
   for (size_t i = 0; i < c.dark.size(); ++i) {
     const double code = std::nearbyint((dark.dark_dn.data[i] - c.dark_base_dn) / dark_step_dn);
-    c.dark_clipped += code > 255;
+    if (code >= 255) c.dark_exceptions.emplace_back(static_cast<uint32_t>(i), dark.dark_dn.data[i]);
     c.dark[i] = static_cast<uint8_t>(std::clamp(code, 0.0, 255.0));
     const double scale = gain_bytes == 1 ? 1024.0 : 262144.0, zero = gain_bytes == 1 ? 128.0 : 32768.0;
     const double max_code = gain_bytes == 1 ? 255.0 : 65535.0;

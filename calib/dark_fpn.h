@@ -112,12 +112,15 @@ std::vector<WindowVariation> WindowedVariation(const Image<double>& image, const
 struct CompactCalibration {
   int width = 0, height = 0;
   double dark_base_dn = 0, dark_step_dn = 0.5;
-  std::vector<uint8_t> dark;       // D̂_DC = base + step · code (255 = at or above the range: hot)
+  std::vector<uint8_t> dark;       // D̂_DC = base + step · code; 255: in the exception list (hot pixels)
+  std::vector<std::pair<uint32_t, float>> dark_exceptions;  // (pixel, D̂_DC), sorted by pixel
   int gain_bytes = 1;              // 1: K̂ = 1 + (code − 128)/1024 (±12.5%); 2: 1 + (code − 32768)/2^18 (±12.5%)
   std::vector<uint16_t> gain;
-  int64_t dark_clipped = 0, gain_clipped = 0;
-  double BytesPerPixel() const { return 1.0 + gain_bytes; }
-  double Dark(size_t i) const { return dark_base_dn + dark_step_dn * dark[i]; }
+  int64_t gain_clipped = 0;
+  double BytesPerPixel() const {
+    return 1.0 + gain_bytes + 8.0 * static_cast<double>(dark_exceptions.size()) / static_cast<double>(dark.size());
+  }
+  double Dark(size_t i) const;
   double Gain(size_t i) const;
 };
 

@@ -209,7 +209,7 @@ TEST(HealeyKondepudy, CorrectionRemovesTheFixedPattern) {
   const double n = static_cast<double>(k_hat.data.size());
   EXPECT_NEAR(std::sqrt(dark_err2 / n), 0.5 / std::sqrt(12.0), 0.01);
   EXPECT_NEAR(std::sqrt(gain_err2 / n), 1.0 / 1024 / std::sqrt(12.0), 2e-5);
-  EXPECT_EQ(compact.dark_clipped, 0);
+  EXPECT_TRUE(compact.dark_exceptions.empty());
   EXPECT_EQ(compact.gain_clipped, 0);
 }
 
