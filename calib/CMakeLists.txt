@@ -5,6 +5,10 @@ starsim_add_library(calib
   SRCS
     calib.cc
     # photon transfer (EMVA 1288)
+    photon_transfer.cc dark_fpn.cc
     # detection, centroiding, Cramér–Rao bound, attitude
+    detection.cc centroid.cc cramer_rao.cc attitude.cc mock_pattern.cc
     # lab forward model (eq. 2.1–2.25)
+    lab_model.cc
   PUBLIC_DEPS starsim::core starsim::optics starsim::detector Eigen3::Eigen Ceres::ceres)
+target_link_libraries(starsim_calib PRIVATE nlohmann_json::nlohmann_json)

@@ -2,8 +2,9 @@
 //
 // A Psf turns a point source at a continuous image position into the
 // fraction of its electrons that each pixel receives: a stamp. The sum of a
-// stamp is the enclosed fraction (1 up to truncation far below 1e-4). The
-// Seidel wavefront PSF (its own issue) implements the same interface.
+// stamp is the enclosed fraction (1 up to truncation far below 1e-4 for the
+// Gaussian). The Seidel wavefront PSF (optics/seidel.h) implements the same
+// interface; its stamps hold >= 99.5% (the rest is the diffraction halo).
 //
 // GaussianPsf is the bivariate normal of Dzamba (2009) eqs. 4.4–4.6
 //     f(x, y) = A exp(−z / (2 (1 − ρ²))),
@@ -39,6 +40,12 @@ class Psf {
   // Fraction of a source at (x_px, y_px) landing in each pixel, for Bayer
   // channel `channel` (0 = R, 1 = G, 2 = B).
   virtual PsfStamp Render(double x_px, double y_px, int channel) const = 0;
+  // The same for a star of colour B−V (the spectrum weights the wavelengths of
+  // a polychromatic PSF); PSFs that do not depend on colour ignore it.
+  virtual PsfStamp RenderStar(double x_px, double y_px, int channel, double b_v) const {
+    (void)b_v;
+    return Render(x_px, y_px, channel);
+  }
   // Radius beyond which the PSF carries < 1e-9 of the flux, pixels.
   virtual double SupportRadiusPx() const = 0;
 };

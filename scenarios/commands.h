@@ -18,11 +18,21 @@ struct Command {
 };
 
 Command AddRenderCommand(CLI::App& parent);  // render_command.cc
+Command AddLabCommand(CLI::App& parent);     // lab_command.cc (`starsim lab render`)
+Command AddStudyCommand(CLI::App& parent);   // study_command.cc (`starsim study centroid|detection`)
+Command AddPsfMapCommand(CLI::App& parent);  // psf_map_command.cc (`starsim psf-map`)
+std::vector<Command> AddDetectorCommands(CLI::App& parent);  // detector_commands.cc (`frames`, `ptc`)
+Command AddCalibrateCommand(CLI::App& parent);  // calibrate_command.cc (`calibrate detector`)
 
 // Every command, the default (render) first.
 inline std::vector<Command> AddAllCommands(CLI::App& parent) {
   std::vector<Command> commands;
   commands.push_back(AddRenderCommand(parent));
+  commands.push_back(AddLabCommand(parent));
+  commands.push_back(AddStudyCommand(parent));
+  commands.push_back(AddPsfMapCommand(parent));
+  for (Command& c : AddDetectorCommands(parent)) commands.push_back(std::move(c));
+  commands.push_back(AddCalibrateCommand(parent));
   return commands;
 }
 

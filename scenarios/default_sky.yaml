@@ -23,8 +23,13 @@ camera:
   distortion:
     model: none
 psf:
-  model: gaussian
-  defocus_um: 20.0          # the thesis defocuses: sigma ~ 1.2 px, a star covers ~5x5 pixels
+  model: seidel             # Fourier-optics Seidel lens (docs/lens_model.md); the thesis prototype below
+  w020_um: 0.45             # defocus: a 3.3-px disc on the axis (a star covers ~3x3 to 5x5 pixels)
+  w040_um: 0.05             # spherical
+  w131_um: 0.10             # coma: centroid 0.18 px outward at the corner
+  w222_um: 0.20             # astigmatism  } dominant (thesis section 4.3): ellipses growing with H^2
+  w220_um: 0.10             # field curvature }
+  w311_um: -4.5             # distortion: -8.2 px (-0.5%, barrel) at the corner
 detector:                   # thesis prototype, MT9P031 class; sources in docs/detector.md
   bayer: GRBG
   adc_bits: 12

@@ -11,6 +11,7 @@
 #include "detector/exr_io.h"
 #include "detector/fits_io.h"
 #include "detector/png_io.h"
+#include "optics/seidel.h"
 #include "optics/spectrum.h"
 #include "scenarios/version.h"
 #include "sim/truth_io.h"
@@ -26,8 +27,34 @@ sim::Catalog LoadCatalog(const SkyScenario& sc) {
   return sim::ReadCatalogFile(sc.catalog_source, sc.catalog_format);
 }
 
+optics::SeidelLens LensOf(const PsfSpec& p) {
+  optics::SeidelLens lens;
+  lens.w = {p.w020_m, p.w040_m, p.w131_m, p.w222_m, p.w220_m, p.w311_m};
+  lens.obscuration = p.obscuration;
+  lens.vignetting = p.vignetting;
+  return lens;
+}
+
+// The Seidel lens's distortion W311 moves the chief ray: it joins the camera's
+// distortion as the equivalent Brown–Conrady k1, so the truth positions, the
+// WCS (TAN-SIP) and the PSF agree.
+SkyScenario WithLensDistortion(SkyScenario sc) {
+  if (sc.psf.model == "seidel") {
+    sc.camera.distortion = optics::DistortionWithSeidelW311(sc.camera, sc.psf.w311_m, sc.source_name);
+  }
+  return sc;
+}
+
 std::unique_ptr<optics::Psf> MakePsf(const SkyScenario& sc, const optics::Camera& camera,
                                      const detector::DetectorParams& det) {
+  if (sc.psf.model == "seidel") {
+    optics::SeidelPsfOptions options;
+    options.threads = sc.threads;
+    options.source = sc.source_name;
+    auto psf = std::make_unique<optics::SeidelPsf>(LensOf(sc.psf), camera, det.qe, options);
+    if (!psf->info().note.empty()) std::fprintf(stderr, "starsim: psf: %s\n", psf->info().note.c_str());
+    return psf;
+  }
   std::array<optics::BivariateNormal, 3> shape;
   if (sc.psf.sigma_x_px > 0 && sc.psf.sigma_y_px > 0) {
     shape.fill({sc.psf.sigma_x_px, sc.psf.sigma_y_px, sc.psf.rho});
@@ -80,6 +107,17 @@ nlohmann::json TruthJson(const SkyPipeline& p, const sim::SkyFrame& f, const sim
                    {"gain_dn_per_e", det.gain_dn_per_e}, {"full_well_e", det.full_well_e},
                    {"black_level_dn", det.black_level_dn}, {"read_noise_e", det.read_noise_e},
                    {"dark_current_e_per_s", det.dark_current_e_per_s}, {"temperature_c", det.temperature_c}};
+  if (sc.psf.model == "seidel") {
+    j["psf"] = {{"model", "seidel"}, {"units", "metres of optical path difference (Hopkins W_klm)"},
+                {"w020_m", sc.psf.w020_m}, {"w040_m", sc.psf.w040_m}, {"w131_m", sc.psf.w131_m},
+                {"w222_m", sc.psf.w222_m}, {"w220_m", sc.psf.w220_m}, {"w311_m", sc.psf.w311_m},
+                {"obscuration", sc.psf.obscuration}, {"vignetting", sc.psf.vignetting},
+                {"field_height", "ideal radius from the principal point / radius of the farthest detector corner"}};
+  } else {
+    j["psf"] = {{"model", "gaussian"}, {"defocus_m", sc.psf.defocus_m}, {"extra_sigma_px", sc.psf.extra_sigma_px},
+                {"sigma_px", sc.psf.sigma_px}, {"sigma_x_px", sc.psf.sigma_x_px}, {"sigma_y_px", sc.psf.sigma_y_px},
+                {"rho", sc.psf.rho}};
+  }
   j["exposure_s"] = sc.exposure_s;
   j["sky_background_e_per_px"] = f.sky_e_per_px;
   j["window_px"] = {f.frame.meta.origin_x_px, f.frame.meta.origin_y_px, f.frame.width(), f.frame.height()};
@@ -93,9 +131,9 @@ nlohmann::json TruthJson(const SkyPipeline& p, const sim::SkyFrame& f, const sim
 }  // namespace
 
 SkyPipeline::SkyPipeline(const SkyScenario& scenario)
-    : scenario_(scenario),
+    : scenario_(WithLensDistortion(scenario)),
       catalog_(LoadCatalog(scenario)),
-      camera_(scenario.camera),
+      camera_(scenario_.camera),
       detector_(scenario.detector) {
   index_ = std::make_unique<sim::StarIndex>(catalog_);
   psf_ = MakePsf(scenario_, camera_, scenario_.detector);

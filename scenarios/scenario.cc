@@ -22,40 +22,6 @@ namespace {
 constexpr double kRadPerDeg = M_PI / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-void ParseCamera(Section s, optics::CameraParams* c) {
-  c->width_px = static_cast<int>(s.Integer("width_px", c->width_px, 1, 65536));
-  c->height_px = static_cast<int>(s.Integer("height_px", c->height_px, 1, 65536));
-  c->pitch_m = 1e-6 * s.Number("pitch_um", c->pitch_m * 1e6, 0.1, 100.0);
-  c->focal_length_m = 1e-3 * s.Number("focal_length_mm", c->focal_length_m * 1e3, 0.5, 10000.0);
-  c->aperture_diameter_m = 1e-3 * s.Number("aperture_mm", c->aperture_diameter_m * 1e3, 0.01, 5000.0);
-  c->optics_transmission = s.Number("transmission", c->optics_transmission, 0.0, 1.0, true);
-  const auto pp = s.NumberList("principal_point_px", 2, -1e5, 1e5);
-  if (!pp.empty()) {
-    c->principal_x_px = pp[0];
-    c->principal_y_px = pp[1];
-  }
-  Section d = s.Child("distortion");
-  const std::string model = d.Choice("model", "none", {"none", "thesis_radial", "brown_conrady"});
-  auto& dp = c->distortion;
-  dp.model = model == "none" ? optics::DistortionModel::kNone
-             : model == "thesis_radial" ? optics::DistortionModel::kThesisRadial
-                                        : optics::DistortionModel::kBrownConrady;
-  dp.k = d.Number("k", 0.0, -1.0, 1.0);
-  dp.k1 = d.Number("k1", 0.0, -1.0, 1.0);
-  dp.k2 = d.Number("k2", 0.0, -10.0, 10.0);
-  dp.k3 = d.Number("k3", 0.0, -100.0, 100.0);
-  dp.p1 = d.Number("p1", 0.0, -0.1, 0.1);
-  dp.p2 = d.Number("p2", 0.0, -0.1, 0.1);
-  const auto center = d.NumberList("center_px", 2, -1e5, 1e5);
-  if (!center.empty()) {
-    dp.center_x_px = center[0];
-    dp.center_y_px = center[1];
-  }
-  d.RejectUnknown({"model", "k", "k1", "k2", "k3", "p1", "p2", "center_px"});
-  s.RejectUnknown({"width_px", "height_px", "pitch_um", "focal_length_mm", "aperture_mm", "transmission",
-                   "principal_point_px", "distortion"});
-}
-
 void ParseOutput(Section s, OutputSpec* o) {
   o->prefix = s.String("prefix", o->prefix);
   if (o->prefix.find('/') != std::string::npos) {

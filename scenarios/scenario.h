@@ -22,10 +22,16 @@
 namespace starsim::scenarios {
 
 struct PsfSpec {
+  std::string model = "gaussian";  // "gaussian" (eq. 4.4) or "seidel" (optics/seidel.h)
   double defocus_m = 20e-6;
   double extra_sigma_px = 0.0;
   double sigma_px = 0.0;  // > 0 overrides the optics-derived width
   double sigma_x_px = 0.0, sigma_y_px = 0.0, rho = 0.0;  // explicit BVN, eq. 4.4
+  // Seidel lens: Hopkins coefficients in metres of OPD; the same values as
+  // optics::SeidelLens::ThesisPrototype(), which the parser uses for absent keys.
+  double w020_m = 0.45e-6, w040_m = 0.05e-6, w131_m = 0.10e-6, w222_m = 0.20e-6, w220_m = 0.10e-6,
+         w311_m = -4.5e-6;
+  double obscuration = 0.0, vignetting = 0.0;
 };
 
 struct OutputSpec {

@@ -9,6 +9,9 @@
 
 namespace starsim::scenarios {
 
+// Omitted keys keep the values already in *c / `current`.
+void ParseCamera(Section s, optics::CameraParams* c);                                   // camera_section.cc
+optics::DistortionParams ParseDistortion(Section d, const optics::DistortionParams& current);  // camera_section.cc
 void ParsePsf(Section s, PsfSpec* p);                           // psf_section.cc
 void ParseDetector(Section s, detector::DetectorParams* d);     // detector_section.cc
 

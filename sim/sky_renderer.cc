@@ -38,6 +38,10 @@ std::vector<StarTruth> SkyRenderer::ProjectStars(const SkyScene& scene, double m
     t.star_index = i;
     t.x_px = p->x();
     t.y_px = p->y();
+    const Eigen::Vector3d d = R * star.u_icrs;
+    t.ideal_x_px = camera_.principal_point_px().x() + camera_.focal_length_px() * d.x() / d.z();
+    t.ideal_y_px = camera_.principal_point_px().y() + camera_.focal_length_px() * d.y() / d.z();
+    t.centroid_x_px = t.centroid_y_px = std::numeric_limits<double>::quiet_NaN();
     const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(star.v_mag, star.b_v),
                                                      qe, pupil_m2, camera_.params().optics_transmission);
     for (int c = 0; c < 3; ++c) t.expected_e[c] = rate[c] * scene.exposure_s;
@@ -69,13 +73,21 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
         t.y_px + reach_px < win.y0_px || t.y_px - reach_px > win.y0_px + win.height_px)
       continue;
     double enclosed[3] = {0, 0, 0};
+    double light_e = 0, light_x = 0, light_y = 0;  // for the rendered centroid
+    const double b_v = catalog_.stars[t.star_index].b_v;
     for (int c = 0; c < 3; ++c) {
       // Skip channels with no light; mono sensors use the green channel only.
       if (t.expected_e[c] <= 0.0) continue;
       if (bayer == detector::BayerPattern::kMono && c != 1) continue;
-      const optics::PsfStamp stamp = psf_.Render(t.x_px, t.y_px, c);
+      const optics::PsfStamp stamp = psf_.RenderStar(t.x_px, t.y_px, c, b_v);
       for (int j = 0; j < stamp.height; ++j) {
         const int y = stamp.y0 + j;
+        for (int i = 0; i < stamp.width; ++i) {
+          const double f = stamp.fraction[static_cast<size_t>(j) * stamp.width + i];
+          light_e += f * t.expected_e[c];
+          light_x += f * t.expected_e[c] * (stamp.x0 + i + 0.5);
+          light_y += f * t.expected_e[c] * (y + 0.5);
+        }
         if (y < 0 || y >= sensor_h) continue;
         for (int i = 0; i < stamp.width; ++i) {
           const int x = stamp.x0 + i;
@@ -95,6 +107,7 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
     if (in_window && camera_.InsideDetector({t.x_px, t.y_px})) {
       StarTruth listed = t;
       listed.enclosed_fraction = enclosed[1];
+      if (light_e > 0) listed.centroid_x_px = light_x / light_e, listed.centroid_y_px = light_y / light_e;
       out.stars.push_back(listed);
     }
   }

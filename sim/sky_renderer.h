@@ -4,7 +4,7 @@
 //   u_sensor = R_sensor_from_icrs u_icrs                  (sim/attitude.h)
 //   (x_px, y_px) = camera.PixelFromSensorDirection(u_sensor) (optics/camera.h)
 //   e_c = t · A_pupil τ ∫ n(λ) QE_c(λ) dλ per channel       (optics/spectrum.h)
-// and the PSF stamp (optics/psf.h) spreads e_c over the pixels, each pixel
+// and the PSF stamp (optics/psf.h, for the star's B−V) spreads e_c over the pixels, each pixel
 // taking the channel its Bayer filter passes. A uniform sky background in V
 // mag/arcsec² (solar colour) adds to every pixel. The detector model turns
 // the expected electrons into DN (detector/detector_model.h).
@@ -52,10 +52,20 @@ struct RenderRequest {
   Window window;
 };
 
-// The truth about one star whose image centre falls on the detector.
+// The truth about one star whose image centre falls on the detector. Three
+// positions, all continuous image coordinates on the full sensor: the ideal
+// pinhole projection; the chief ray (x_px, y_px: the pinhole moved by the
+// lens distortion, camera.distortion, which also carries the Seidel W311),
+// where the PSF is centred; and the centroid of the light actually rendered
+// (the chief ray plus e.g. coma's shift, 2 F# W131 H outward).
 struct StarTruth {
   int star_index = 0;                  // into Catalog::stars
-  double x_px = 0, y_px = 0;           // continuous image coordinates, full sensor
+  double x_px = 0, y_px = 0;           // chief ray (distorted position)
+  double ideal_x_px = 0, ideal_y_px = 0;        // pinhole, no distortion
+  // Electron-weighted centroid of the star's pixel-integrated PSF stamps over
+  // its R, G, B light, before the colour mosaic samples it (not clipped at
+  // the detector edge); filled by Render, NaN from ProjectStars.
+  double centroid_x_px = 0, centroid_y_px = 0;
   std::array<double, 3> expected_e{};  // R, G, B: all of the star's electrons, as if every pixel had that filter
   double enclosed_fraction = 0.0;      // of the stamp inside the detector
 };

@@ -4,8 +4,11 @@
 // comment='#')) stating the catalog, its epoch and the pixel convention, then
 // one row per star whose image centre lies on the detector, faint ones
 // included:
-//   hip,ra_deg,dec_deg,v_mag,b_v,x_px,y_px,expected_e_r,expected_e_g,expected_e_b
+//   hip,ra_deg,dec_deg,v_mag,b_v,x_px,y_px,expected_e_r,expected_e_g,expected_e_b,
+//   ideal_x_px,ideal_y_px,centroid_x_px,centroid_y_px
 // (the first column is named after the catalog's identifier: hip or hr).
+// x_px, y_px is the chief ray (distorted position), ideal_* the pinhole
+// projection, centroid_* the centroid of the rendered PSF (sim/sky_renderer.h).
 #pragma once
 
 #include <filesystem>

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "optics/seidel.h"
 #include "optics/spectrum.h"
 
 namespace starsim::sim {
@@ -152,6 +153,59 @@ TEST_F(SkyRendererTest, NoiseAroundAStarIsPoissonPlusRead) {
   }
   // 3σ: 0.27% of 576 pixels expected outside (≈1.6); 8 would be a 5σ excess.
   EXPECT_LE(outliers, 8);
+}
+
+
+// The Seidel lens through the renderer: the truth's three positions. Pinhole
+// → chief ray moves by W311's 2 F# W311 H³ (as the camera's Brown–Conrady k1);
+// the rendered light's centroid moves on by coma's 2 F# W131 H.
+TEST(SkyRendererSeidel, TruthHoldsPinholeChiefRayAndCentroid) {
+  const Catalog catalog = LoadEmbeddedCatalog();
+  const StarIndex index(catalog);
+  optics::SeidelLens lens;
+  lens.w.w020_m = 0.45e-6;
+  lens.w.w131_m = 0.3e-6;
+  lens.w.w311_m = -4.5e-6;
+  optics::CameraParams cp;
+  cp.distortion = optics::DistortionWithSeidelW311(cp, lens.w.w311_m, "test");
+  const optics::Camera camera(cp);
+  const detector::DetectorModel det(detector::DetectorParams{});
+  optics::SeidelPsfOptions one_thread;
+  one_thread.threads = 1;
+  const optics::SeidelPsf psf(lens, camera, det.params().qe, one_thread);
+  const SkyRenderer renderer(catalog, index, camera, psf, det);
+  SkyScene scene;
+  scene.attitude = Attitude::FromRaDecRoll(83.8 * kDeg, -1.0 * kDeg, 180 * kDeg);
+  scene.exposure_s = 0.5;
+  const SkyFrame f = renderer.Render(scene, RenderRequest{});
+  ASSERT_GT(f.stars.size(), 300u);
+  const double corner_px = std::hypot(1296.0, 972.0), f_number = 2.0, pitch = 2.2e-6;
+  int checked = 0;
+  for (const auto& t : f.stars) {
+    const double rx = t.ideal_x_px - 1296.0, ry = t.ideal_y_px - 972.0, r = std::hypot(rx, ry);
+    if (r < 100) continue;
+    const double ux = rx / r, uy = ry / r, h = r / corner_px;
+    const double distortion_px = 2 * f_number * lens.w.w311_m * h * h * h / pitch;
+    EXPECT_NEAR(t.x_px - t.ideal_x_px, distortion_px * ux, 1e-6);
+    EXPECT_NEAR(t.y_px - t.ideal_y_px, distortion_px * uy, 1e-6);
+    // Coma at the chief ray's field height; the light outside the stamp
+    // windows (≤ 0.2% at ≳ 20 px) bounds the centroid's error.
+    const double hc = psf.FieldHeight(t.x_px, t.y_px);
+    const double coma_px = 2 * f_number * lens.w.w131_m * hc / pitch;
+    const double bound = 0.002 * psf.info().window_half_px[0];
+    EXPECT_NEAR(t.centroid_x_px - t.x_px, coma_px * ux, bound);
+    EXPECT_NEAR(t.centroid_y_px - t.y_px, coma_px * uy, bound);
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+  // The table is the same on any thread count, so the frame is too.
+  optics::SeidelPsfOptions two_threads;
+  two_threads.threads = 2;
+  const optics::SeidelPsf psf2(lens, camera, det.params().qe, two_threads);
+  const SkyRenderer renderer2(catalog, index, camera, psf2, det);
+  RenderRequest req;
+  req.threads = 2;
+  EXPECT_EQ(renderer2.Render(scene, req).frame.dn.data, f.frame.dn.data);
 }
 
 }  // namespace

@@ -1,0 +1,137 @@
+// Star centroids from a frame window (calib/centroid.h).
+//
+// A star is cut out of the raw frame as a Stamp: its pixels in electrons,
+// (DN − black level) / gain, each with the local background and the read
+// variance, grouped by how the Bayer mosaic is handled (BayerMode):
+//   kPerChannel  every pixel, one flux per colour channel ("gain
+//                normalisation": the centroiders rescale each channel by its
+//                own flux, the fits carry one amplitude per channel) — default;
+//   kGreenOnly   the green pixels only (half the pixels, one flux);
+//   kBin2x2      2×2 super-pixels on the full-sensor grid (colour-neutral,
+//                one flux, a quarter of the samples, 4× the read variance).
+//
+// Estimators (docs/centroiding.md):
+//   kThesisMoment  first moment of the raw window, eqs. 2.33–2.35 (no
+//                  background subtraction; calib/detection.h runs the full
+//                  thesis pipeline);
+//   kCog           background-subtracted windowed centre of gravity;
+//   kIwcog         iteratively weighted CoG (Gaussian weight of the PSF width
+//                  at the current estimate, iterated to a fixed point);
+//   kGaussLsq      least-squares fit of a pixel-integrated Gaussian (erf
+//                  differences), unweighted as eq. 4.7;
+//   kGaussMl       Poisson maximum likelihood of the same model, read noise
+//                  as the shifted-Poisson d + σ_r² ~ Poisson(μ + σ_r²).
+// The two fits are solved with Ceres (Levenberg–Marquardt) on analytic
+// Jacobians; the ML fit minimises the signed Poisson deviance residuals,
+// whose sum of squares is 2 × (negative log-likelihood) + const.
+//
+// Coordinates: continuous image coordinates on the full sensor grid, the
+// centre of pixel (i, j) at (i + 0.5, j + 0.5) (docs/conventions.md).
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "detector/frame.h"
+
+namespace starsim::calib {
+
+enum class BayerMode { kPerChannel, kGreenOnly, kBin2x2 };
+std::string_view BayerModeName(BayerMode mode);               // "per-channel", "green", "bin2x2"
+std::optional<BayerMode> ParseBayerMode(std::string_view name);
+
+enum class CentroidMethod { kThesisMoment, kCog, kIwcog, kGaussLsq, kGaussMl };
+std::string_view CentroidMethodName(CentroidMethod method);  // "thesis", "cog", "iwcog", "lsq", "ml"
+std::optional<CentroidMethod> ParseCentroidMethod(std::string_view name);
+
+// What the centroider must be told about the camera that a frame does not carry.
+struct NoiseModel {
+  double read_noise_e = 5.0;  // rms; the default camera (scenarios/default_sky.yaml)
+  double extra_var_e2 = 0.0;  // more white variance per pixel, e.g. an uncalibrated DSNU² t²
+};
+
+struct StampPixel {
+  int x0 = 0, y0 = 0;        // top-left corner on the full sensor grid (window-local + origin)
+  int size = 1;              // 1, or 2 for a binned super-pixel
+  int group = 0;             // flux group: the Bayer channel in kPerChannel, else 0
+  double signal_e = 0;       // measured electrons, background included
+  double background_e = 0;   // local background estimate, electrons
+  double read_var_e2 = 0;    // read + quantisation variance, e⁻²
+  bool saturated = false;
+  double cx() const { return x0 + 0.5 * size; }
+  double cy() const { return y0 + 0.5 * size; }
+};
+
+struct Stamp {
+  std::vector<StampPixel> pixels;
+  int groups = 1;
+  std::array<int, 3> group_channel{1, 1, 1};  // Bayer channel of each group (0 R, 1 G, 2 B)
+  int peak_x = 0, peak_y = 0;                 // brightest pixel, full-sensor grid
+  int half_px = 0;                            // window half-size around the peak, pixels
+  bool saturated = false;
+  int bad_px = 0;                             // hot pixels / cosmic-ray hits left out
+  BayerMode mode = BayerMode::kPerChannel;
+};
+
+struct StampOptions {
+  BayerMode mode = BayerMode::kPerChannel;
+  int half_px = 4;           // window (2 h + 1)² centred on the peak pixel: ±3.4σ at σ = 1.16 px
+  int annulus_px = 3;        // background ring outside the window, width in pixels
+  NoiseModel noise;
+};
+
+// Cuts the window around the peak pixel (window-local coordinates of the
+// frame) and estimates each channel's background from a 3σ-clipped mean of a
+// ring outside it. Throws InputError if the frame's gain or size is invalid.
+Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const StampOptions& options);
+
+struct CentroidOptions {
+  CentroidMethod method = CentroidMethod::kGaussMl;
+  double psf_sigma_px = 1.2;  // first guess of the PSF width (IWCoG weight width)
+  int max_iterations = 50;
+};
+
+struct CentroidEstimate {
+  bool ok = false;
+  std::string message;            // why it failed, empty when ok
+  double x_px = 0, y_px = 0;      // full-sensor continuous coordinates
+  Eigen::Matrix2d cov_px2 = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double flux_e = 0;              // total star electrons (sum over groups of the fitted flux × share)
+  double sigma_px = 0;            // fitted PSF width (fits), else the second moment
+  int iterations = 0;
+};
+
+// Runs the chosen estimator on a stamp. The fits start from IWCoG.
+CentroidEstimate EstimateCentroid(const Stamp& stamp, const CentroidOptions& options);
+
+// Per-group flux ratios used for gain normalisation of CoG/IWCoG: every group
+// rescaled to the mean flux per pixel (exposed for tests).
+std::array<double, 3> GroupNormalisation(const Stamp& stamp);
+
+// Noise-free fraction of a round Gaussian PSF (width sigma_px, centre x, y)
+// falling in [x0, x1] × [y0, y1] (exposed for the analytic S-curve and tests).
+double GaussianPixelFraction(double x_px, double y_px, double sigma_px, double x0, double x1,
+                             double y0, double y1);
+
+// First-moment (eq. 2.33) bias of a noise-free pixel-integrated round
+// Gaussian of width sigma_px in a (2 half_px + 1)-pixel window centred on the
+// pixel that contains the star, as a function of the true offset from that
+// pixel's centre, phase_px ∈ [−0.5, 0.5): the analytic S-curve with window
+// truncation (calibration-anchors.md section 5.2). Separable, so 1-D.
+// pedestal_ratio = (per-pixel background not subtracted) / (star electrons):
+// a pedestal adds to the denominator only and pulls the moment towards the
+// window centre. phase_y_px sets the fraction of the star inside the window rows.
+double AnalyticMomentBiasPx(double phase_px, double sigma_px, int half_px,
+                            double phase_y_px = 0.0, double pedestal_ratio = 0.0);
+
+// The infinite-window Poisson-summation form, for comparison:
+// b(x₀) = Σ_k (−1)^k/(πk) e^{−2π²σ²k²} sin(2πk x₀).
+double AnalyticMomentBiasInfinitePx(double phase_px, double sigma_px);
+
+}  // namespace starsim::calib

@@ -1,0 +1,515 @@
+#include "calib/detection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <numeric>
+
+#include "core/errors.h"
+
+namespace starsim::calib {
+
+namespace {
+
+// Size, bit depth and gain of a frame, and that its DN fit the ADC range and
+// are not all the same. Returns the number of saturated pixels.
+int ValidateFrame(const detector::Frame& frame) {
+  if (frame.width() <= 0 || frame.height() <= 0 ||
+      frame.dn.data.size() != static_cast<size_t>(frame.width()) * frame.height()) {
+    throw InputError("frame", "dn", "image size does not match its pixel count",
+                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()) + " with " +
+                         std::to_string(frame.dn.data.size()) + " pixels",
+                     "width x height pixels, both > 0");
+  }
+  if (frame.width() < 8 || frame.height() < 8) {
+    throw InputError("frame", "size", "frame too small to find stars",
+                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()), ">= 8x8 pixels");
+  }
+  if (frame.meta.adc_bits < 1 || frame.meta.adc_bits > 16) {
+    throw InputError("frame", "adc_bits", "unsupported bit depth", std::to_string(frame.meta.adc_bits), "[1, 16]");
+  }
+  if (!std::isfinite(frame.meta.gain_dn_per_e) || frame.meta.gain_dn_per_e <= 0) {
+    throw InputError("frame", "gain_dn_per_e", "must be positive", FormatValue(frame.meta.gain_dn_per_e), "(0, inf)");
+  }
+  const int max_dn = frame.MaxDn();
+  uint16_t lo = 0xffff, hi = 0;
+  int saturated = 0;
+  for (uint16_t v : frame.dn.data) {
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    saturated += v >= max_dn;
+  }
+  if (hi > max_dn) {
+    throw InputError("frame", "dn", "pixel values exceed the frame's bit depth (wrong adc_bits?)",
+                     std::to_string(hi) + " DN with adc_bits " + std::to_string(frame.meta.adc_bits),
+                     "[0, " + std::to_string(max_dn) + "]");
+  }
+  if (lo == hi) {
+    throw InputError("frame", "dn",
+                     hi == 0 ? "frame is all zero (no signal, no noise)"
+                             : (hi == max_dn ? "frame is saturated everywhere" : "frame is constant (no noise)"),
+                     std::to_string(hi) + " DN in every pixel", "a frame with signal and noise");
+  }
+  return saturated;
+}
+
+// Median, and the standard deviation of the values within 4 MAD-σ of it.
+// The MAD alone is biased low by a few per cent on data quantised in DN
+// steps, which matters in a 5σ tail; the 4σ-clipped rms, corrected for the
+// clipping (a normal truncated at ±4σ keeps 99.946 % of its σ), is not.
+std::pair<double, double> MedianAndSigma(std::vector<float>& v) {
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  const float median = v[mid];
+  std::vector<float> dev(v.size());
+  for (size_t i = 0; i < v.size(); ++i) dev[i] = std::fabs(v[i] - median);
+  std::nth_element(dev.begin(), dev.begin() + mid, dev.end());
+  const double mad_sigma = 1.4826 * dev[mid];
+  double sum2 = 0;
+  int n = 0;
+  for (float d : dev) {
+    if (d <= 4 * mad_sigma) sum2 += static_cast<double>(d) * d, ++n;
+  }
+  const double sigma = n > 1 ? std::sqrt(sum2 / n) / 0.99946 : mad_sigma;
+  return {median, sigma};
+}
+
+// See DetectStars step 2b. bin is the 2×2-binned image in e⁻; tile_bg and
+// tile_sigma are per tile of tb bins, binned units.
+int RemoveHotPixels(const detector::Frame& frame, int tb, int ntx, const std::vector<float>& tile_bg,
+                    const std::vector<float>& tile_sigma, std::vector<float>* bin) {
+  const int w = frame.width() / 2, h = frame.height() / 2;
+  const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
+  int hot = 0;
+  for (int y = 1; y + 1 < 2 * h; ++y) {
+    const int ty = (y / 2) / tb;
+    const uint16_t* row = &frame.dn.data[static_cast<size_t>(y) * frame.width()];
+    // Tile by tile, so the inner loop is one integer compare per pixel.
+    for (int tx = 0; tx < ntx; ++tx) {
+      const size_t t = static_cast<size_t>(ty) * ntx + tx;
+      const double bg_px = 0.25 * tile_bg[t], sigma_px = 0.5 * tile_sigma[t];
+      const double thr = black + gain * (bg_px + 5.0 * sigma_px);
+      const int thr_dn = thr >= 65535 ? 65535 : static_cast<int>(std::floor(thr));
+      const int xa = std::max(1, 2 * tb * tx), xb = std::min(2 * w - 1, 2 * tb * (tx + 1));
+      for (int x = xa; x < xb; ++x) {
+        if (row[x] <= thr_dn) continue;
+        const double v = (row[x] - black) / gain - bg_px;
+        double brightest = -1e30;
+        std::array<double, 8> nb;
+        int k = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (!dx && !dy) continue;
+            nb[k] = (frame.dn.at(x + dx, y + dy) - black) / gain - bg_px;
+            brightest = std::max(brightest, nb[k++]);
+          }
+        }
+        if (v <= 4.0 * std::max(brightest, 0.0)) continue;
+        std::nth_element(nb.begin(), nb.begin() + 4, nb.end());
+        (*bin)[static_cast<size_t>(y / 2) * w + x / 2] -= static_cast<float>(v - nb[4]);
+        ++hot;
+      }
+    }
+  }
+  return hot;
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  int Make() {
+    parent.push_back(static_cast<int>(parent.size()));
+    return parent.back();
+  }
+  int Find(int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void Unite(int a, int b) {
+    a = Find(a), b = Find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions& o) {
+  if (!(o.k_sigma > 0) || !std::isfinite(o.k_sigma)) {
+    throw InputError("detection options", "k_sigma", "must be positive", FormatValue(o.k_sigma), "(0, 100]");
+  }
+  if (o.tile_px < 8 || o.tile_px % 2) {
+    throw InputError("detection options", "tile_px", "must be even and >= 8", std::to_string(o.tile_px), "even, [8, 4096]");
+  }
+  DetectionResult result;
+  result.saturated_px = ValidateFrame(frame);
+  const int w = frame.width() / 2, h = frame.height() / 2;
+  const float inv_gain = static_cast<float>(1.0 / frame.meta.gain_dn_per_e);
+  const float black4 = static_cast<float>(4.0 * frame.meta.black_level_dn);
+  // 1. 2×2 bins, electrons.
+  // Work images reused between calls on this thread: a fresh 25 MB of
+  // zero-filled pages per frame costs more than the detection itself.
+  thread_local std::vector<float> bin, sub, tmp, smooth;
+  thread_local std::vector<int> label;
+  const size_t npx = static_cast<size_t>(w) * h;
+  bin.resize(npx), sub.resize(npx), tmp.resize(npx), smooth.resize(npx), label.resize(npx);
+  for (int y = 0; y < h; ++y) {
+    const uint16_t* r0 = &frame.dn.data[static_cast<size_t>(2 * y) * frame.width()];
+    const uint16_t* r1 = r0 + frame.width();
+    float* out = &bin[static_cast<size_t>(y) * w];
+    for (int x = 0; x < w; ++x) {
+      const int s = r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1];
+      out[x] = (static_cast<float>(s) - black4) * inv_gain;
+    }
+  }
+  // 2. Background and noise per tile.
+  const int tb = o.tile_px / 2;
+  const int ntx = (w + tb - 1) / tb, nty = (h + tb - 1) / tb;
+  std::vector<float> tile_bg(static_cast<size_t>(ntx) * nty), tile_sigma(tile_bg.size());
+  std::vector<float> values;
+  for (int ty = 0; ty < nty; ++ty) {
+    for (int tx = 0; tx < ntx; ++tx) {
+      const int x0 = tx * tb, x1 = std::min(w, x0 + tb), y0 = ty * tb, y1 = std::min(h, y0 + tb);
+      // About 256 samples per tile: σ to 4.4 %, median to 8 % of σ.
+      const int step = std::max(1, static_cast<int>(std::sqrt((x1 - x0) * (y1 - y0) / 256.0)));
+      values.clear();
+      for (int y = y0; y < y1; y += step) {
+        for (int x = x0; x < x1; x += step) values.push_back(bin[static_cast<size_t>(y) * w + x]);
+      }
+      const auto [bg, sigma] = MedianAndSigma(values);
+      tile_bg[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(bg);
+      tile_sigma[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(std::max(sigma, 1e-3));
+    }
+  }
+  {
+    std::vector<float> b(tile_bg), s(tile_sigma);
+    result.background_e = MedianAndSigma(b).first / 4.0;
+    result.noise_e = MedianAndSigma(s).first / 2.0;
+  }
+  // 2b. Hot pixels and cosmic-ray hits: a raw pixel far above its noise and
+  // more than 4× brighter (above background) than each of its 8 neighbours
+  // cannot be a star, whose PSF puts at least half the peak into a
+  // same-colour diagonal neighbour. Its excess over the neighbours' median is
+  // taken out of its bin, so it neither makes a detection nor hides a star.
+  result.hot_px = RemoveHotPixels(frame, tb, ntx, tile_bg, tile_sigma, &bin);
+  // 3. Background-subtracted, smoothed [1 2 1]⊗[1 2 1]/16.
+  // Borders the smoothing does not reach stay zero.
+  for (int y = 0; y < h; ++y) tmp[static_cast<size_t>(y) * w] = tmp[static_cast<size_t>(y) * w + w - 1] = 0.0f;
+  std::fill(smooth.begin(), smooth.begin() + w, 0.0f);
+  std::fill(smooth.end() - w, smooth.end(), 0.0f);
+  for (int y = 0; y < h; ++y) {
+    const float* trow = &tile_bg[static_cast<size_t>(y / tb) * ntx];
+    for (int tx = 0; tx < ntx; ++tx) {
+      const float b = trow[tx];
+      for (int x = tx * tb; x < std::min(w, (tx + 1) * tb); ++x) sub[static_cast<size_t>(y) * w + x] = bin[static_cast<size_t>(y) * w + x] - b;
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    const float* s = &sub[static_cast<size_t>(y) * w];
+    float* t = &tmp[static_cast<size_t>(y) * w];
+    for (int x = 1; x + 1 < w; ++x) t[x] = 0.25f * s[x - 1] + 0.5f * s[x] + 0.25f * s[x + 1];
+  }
+  for (int y = 1; y + 1 < h; ++y) {
+    const float* a = &tmp[static_cast<size_t>(y - 1) * w];
+    const float* b = a + w;
+    const float* c = b + w;
+    float* out = &smooth[static_cast<size_t>(y) * w];
+    for (int x = 0; x < w; ++x) out[x] = 0.25f * a[x] + 0.5f * b[x] + 0.25f * c[x];
+  }
+  // 4. Threshold (white noise: the kernel scales σ by 0.375) and 8-connected labels.
+  constexpr float kSmoothNoise = 0.375f;
+  const float k = static_cast<float>(o.k_sigma) * kSmoothNoise;
+  std::fill(label.begin(), label.end(), -1);
+  UnionFind uf;
+  std::vector<float> thr_row(static_cast<size_t>(w));
+  for (int y = 1; y + 1 < h; ++y) {
+    if (y == 1 || y % tb == 0) {
+      const float* srow = &tile_sigma[static_cast<size_t>(y / tb) * ntx];
+      for (int x = 0; x < w; ++x) thr_row[x] = k * srow[x / tb];
+    }
+    for (int x = 1; x + 1 < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (!(smooth[i] > thr_row[x])) continue;
+      int l = -1;
+      for (const size_t j : {i - 1, i - w - 1, i - w, i - w + 1}) {
+        if (label[j] < 0) continue;
+        if (l < 0) l = label[j];
+        else uf.Unite(l, label[j]);
+      }
+      label[i] = l >= 0 ? l : uf.Make();
+    }
+  }
+  // 5. Per component: its bounding box, area and binned peak. Inside the box
+  // the full-resolution image, smoothed by the same [1 2 1]⊗[1 2 1]/16 (which
+  // cancels the Bayer modulation exactly: it has a zero at the Nyquist
+  // frequency), is searched for prominent local maxima, one per star: a
+  // maximum beats the earlier pixels of its 3×3 neighbourhood strictly and
+  // the later ones or equal (one per flat saturated top) and rises
+  // prominence_sigma·σ above the median of the ring at radius 3 px. This
+  // splits blended stars down to ≈ 3 px (2.6 σ of the smoothed PSF); the
+  // binned stage keeps control of the false-alarm rate. A component without
+  // a prominent maximum keeps its binned peak.
+  struct Component {
+    int area = 0, bx0 = 1 << 30, by0 = 1 << 30, bx1 = -1, by1 = -1;
+    float peak = -1e30f;
+    int px = 0, py = 0;
+  };
+  std::vector<Component> comps(uf.parent.size());
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (label[i] < 0) continue;
+      Component& c = comps[uf.Find(label[i])];
+      ++c.area;
+      c.bx0 = std::min(c.bx0, x), c.bx1 = std::max(c.bx1, x), c.by0 = std::min(c.by0, y), c.by1 = std::max(c.by1, y);
+      if (smooth[i] > c.peak) c.peak = smooth[i], c.px = x, c.py = y;
+    }
+  }
+  const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
+  const int max_dn = frame.MaxDn();
+  struct Candidate {
+    double xl, yl, snr;
+    int area;
+    double bg_px;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<double> region, rtmp, rs;
+  for (const Component& c : comps) {
+    if (c.area < o.min_area_px || c.bx1 < 0) continue;
+    const size_t t = static_cast<size_t>(c.py / tb) * ntx + c.px / tb;
+    const double bg_px = 0.25 * tile_bg[t], sigma_s = 0.5 * tile_sigma[t] * kSmoothNoise;
+    const double snr = c.peak / (tile_sigma[t] * kSmoothNoise);
+    const int x0 = std::max(2 * c.bx0 - 4, 0), x1 = std::min(2 * c.bx1 + 5, frame.width() - 1);
+    const int y0 = std::max(2 * c.by0 - 4, 0), y1 = std::min(2 * c.by1 + 5, frame.height() - 1);
+    const int rw = x1 - x0 + 1, rh = y1 - y0 + 1;
+    region.assign(static_cast<size_t>(rw) * rh, 0.0);
+    rtmp.assign(region.size(), 0.0);
+    rs.assign(region.size(), 0.0);
+    for (int y = 0; y < rh; ++y) {
+      for (int x = 0; x < rw; ++x) region[y * rw + x] = (frame.dn.at(x0 + x, y0 + y) - black) / gain - bg_px;
+    }
+    for (int y = 0; y < rh; ++y) {
+      for (int x = 1; x + 1 < rw; ++x) {
+        rtmp[y * rw + x] = 0.25 * region[y * rw + x - 1] + 0.5 * region[y * rw + x] + 0.25 * region[y * rw + x + 1];
+      }
+    }
+    for (int y = 1; y + 1 < rh; ++y) {
+      for (int x = 0; x < rw; ++x) {
+        rs[y * rw + x] = 0.25 * rtmp[(y - 1) * rw + x] + 0.5 * rtmp[y * rw + x] + 0.25 * rtmp[(y + 1) * rw + x];
+      }
+    }
+    const size_t before = candidates.size();
+    std::array<double, 24> ring;
+    for (int y = 4; y + 4 < rh; ++y) {
+      for (int x = 4; x + 4 < rw; ++x) {
+        const double v = rs[y * rw + x];
+        if (v <= o.prominence_sigma * sigma_s) continue;
+        bool is_max = true;
+        for (int dy = -1; dy <= 1 && is_max; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (!dx && !dy) continue;
+            const double u = rs[(y + dy) * rw + x + dx];
+            if ((dy < 0 || (dy == 0 && dx < 0)) ? u >= v : u > v) {
+              is_max = false;
+              break;
+            }
+          }
+        }
+        if (!is_max) continue;
+        int k = 0;
+        for (int dy = -3; dy <= 3; ++dy) {
+          for (int dx = -3; dx <= 3; ++dx) {
+            if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[k++] = rs[(y + dy) * rw + x + dx];
+          }
+        }
+        std::nth_element(ring.begin(), ring.begin() + 12, ring.end());
+        if (v - ring[12] <= o.prominence_sigma * sigma_s) continue;
+        double sx = 0, sy = 0, sw = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const double u = std::max(rs[(y + dy) * rw + x + dx], 0.0);
+            sx += u * (x0 + x + dx + 0.5), sy += u * (y0 + y + dy + 0.5), sw += u;
+          }
+        }
+        // SNR: the binned peak's, scaled by this maximum's height (4 pixels per bin).
+        candidates.push_back({sx / sw, sy / sw, snr * 4.0 * v / std::max(static_cast<double>(c.peak), 1e-30), c.area, bg_px});
+      }
+    }
+    // Saddle test: two maxima joined by a straight path that never drops
+    // below 80 % of the lower one are one star (a flat, clipped or
+    // structured top), not two; the lower is dropped.
+    for (size_t a = before; a < candidates.size(); ++a) {
+      for (size_t b = a + 1; b < candidates.size(); ++b) {
+        auto at = [&](double xs, double ys) {
+          const int ix = std::clamp(static_cast<int>(std::floor(xs)) - x0, 0, rw - 1);
+          const int iy = std::clamp(static_cast<int>(std::floor(ys)) - y0, 0, rh - 1);
+          return rs[static_cast<size_t>(iy) * rw + ix];
+        };
+        const double va = at(candidates[a].xl, candidates[a].yl), vb = at(candidates[b].xl, candidates[b].yl);
+        double low = std::min(va, vb);
+        const int steps = static_cast<int>(std::ceil(std::hypot(candidates[b].xl - candidates[a].xl, candidates[b].yl - candidates[a].yl))) * 2;
+        double path_min = low;
+        for (int k = 1; k < steps; ++k) {
+          const double f = static_cast<double>(k) / steps;
+          path_min = std::min(path_min, at(candidates[a].xl + f * (candidates[b].xl - candidates[a].xl),
+                                           candidates[a].yl + f * (candidates[b].yl - candidates[a].yl)));
+        }
+        if (path_min >= 0.8 * low) {
+          const size_t drop = va >= vb ? b : a;
+          candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(drop));
+          a = before - 1;  // restart the pair scan
+          break;
+        }
+      }
+    }
+    if (candidates.size() == before) {
+      // Binned 3×3 moment about the binned peak.
+      double sx = 0, sy = 0, sw = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const float v = std::max(sub[static_cast<size_t>(c.py + dy) * w + c.px + dx], 0.0f);
+          sx += v * (c.px + dx + 0.5), sy += v * (c.py + dy + 0.5), sw += v;
+        }
+      }
+      candidates.push_back({sw > 0 ? 2.0 * sx / sw : 2.0 * (c.px + 0.5), sw > 0 ? 2.0 * sy / sw : 2.0 * (c.py + 0.5),
+                            snr, c.area, bg_px});
+    }
+  }
+  // 6. Sharpness (hot pixels, cosmic rays) and saturation.
+  std::vector<Detection> found;
+  for (const Candidate& cand : candidates) {
+    Detection d;
+    d.peak_x = std::clamp(static_cast<int>(std::floor(cand.xl)), 0, frame.width() - 1);
+    d.peak_y = std::clamp(static_cast<int>(std::floor(cand.yl)), 0, frame.height() - 1);
+    d.x_px = frame.meta.origin_x_px + cand.xl;
+    d.y_px = frame.meta.origin_y_px + cand.yl;
+    d.snr = cand.snr;
+    d.area_px = cand.area;
+    int bx = d.peak_x, by = d.peak_y;
+    int best = -1;
+    for (int y = std::max(d.peak_y - 2, 0); y <= std::min(d.peak_y + 2, frame.height() - 1); ++y) {
+      for (int x = std::max(d.peak_x - 2, 0); x <= std::min(d.peak_x + 2, frame.width() - 1); ++x) {
+        const int v = frame.dn.at(x, y);
+        d.saturated = d.saturated || v >= max_dn;
+        if (v > best) best = v, bx = x, by = y;
+      }
+    }
+    if (o.reject_sharp && !d.saturated) {
+      double sum3 = 0;
+      for (int y = std::max(by - 1, 0); y <= std::min(by + 1, frame.height() - 1); ++y) {
+        for (int x = std::max(bx - 1, 0); x <= std::min(bx + 1, frame.width() - 1); ++x) {
+          sum3 += (frame.dn.at(x, y) - black) / gain - cand.bg_px;
+        }
+      }
+      const double peak = (best - black) / gain - cand.bg_px;
+      if (sum3 > 0 && peak > o.sharp_fraction * sum3) continue;
+      // A warm pixel (dark-current non-uniformity, uncalibrated) stands
+      // far above the mean of its 8 neighbours; a star's peak pixel holds at
+      // most ≈ 1.7× their mean (σ = 1.15 px), 3.5× for an extreme colour.
+      const double neighbours = (sum3 - peak) / 8.0;
+      if (peak > o.warm_ratio * std::max(neighbours, 0.0)) continue;
+    }
+    found.push_back(d);
+  }
+  std::sort(found.begin(), found.end(), [](const Detection& a, const Detection& b) { return a.snr > b.snr; });
+  // Merge detections closer than 2.5 px (one star split by noise).
+  for (const Detection& d : found) {
+    bool dup = false;
+    for (const Detection& kept : result.stars) dup = dup || std::hypot(d.x_px - kept.x_px, d.y_px - kept.y_px) < 2.5;
+    if (!dup) result.stars.push_back(d);
+  }
+  if (result.stars.empty()) {
+    result.message = "no stars above " + FormatValue(o.k_sigma) + " sigma of the smoothed background noise";
+  }
+  if (result.saturated_px > frame.dn.size() / 2) {
+    result.message += (result.message.empty() ? "" : "; ") + std::string("more than half the frame is saturated");
+  }
+  return result;
+}
+
+std::vector<ThesisCentroid> ThesisDetectAndCentroid(const detector::Frame& frame, const ThesisOptions& o) {
+  if (!(o.threshold_fraction > 0 && o.threshold_fraction < 1)) {
+    throw InputError("thesis options", "threshold_fraction", "out of range", FormatValue(o.threshold_fraction), "(0, 1)");
+  }
+  if (o.climb_window_px < 3 || o.climb_window_px % 2 == 0) {
+    throw InputError("thesis options", "climb_window_px", "must be odd and >= 3", std::to_string(o.climb_window_px), "3, 5, 7, 9, ...");
+  }
+  ValidateFrame(frame);
+  const int W = frame.width(), H = frame.height();
+  const double threshold_dn = o.threshold_fraction * frame.MaxDn();
+  auto dn = [&](int x, int y) { return static_cast<double>(frame.dn.at(x, y)); };
+  auto bright = [&](int x, int y) { return x >= 0 && y >= 0 && x < W && y < H && dn(x, y) > threshold_dn; };
+  std::vector<uint8_t> consumed(static_cast<size_t>(W) * H, 0);
+  std::vector<ThesisCentroid> out;
+  const int r = o.climb_window_px / 2;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      if (consumed[static_cast<size_t>(y) * W + x] || !bright(x, y)) continue;
+      // Neighbourhood check: a lone bright pixel is noise.
+      int neighbours = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) neighbours += (dx || dy) && bright(x + dx, y + dy);
+      }
+      if (neighbours < o.min_bright_neighbours) continue;
+      // Hill climb in a 9×9 neighbourhood until no brighter pixel.
+      int px = x, py = y;
+      for (bool moved = true; moved;) {
+        moved = false;
+        int bx = px, by = py;
+        for (int yy = std::max(py - r, 0); yy <= std::min(py + r, H - 1); ++yy) {
+          for (int xx = std::max(px - r, 0); xx <= std::min(px + r, W - 1); ++xx) {
+            if (dn(xx, yy) > dn(bx, by)) bx = xx, by = yy;
+          }
+        }
+        if (bx != px || by != py) px = bx, py = by, moved = true;
+      }
+      ThesisCentroid c;
+      c.edge_x = x, c.edge_y = y, c.peak_x = px, c.peak_y = py;
+      c.eta_px = std::clamp(std::max(std::abs(px - x), std::abs(py - y)), 1, o.max_half_px);
+      // First moment over the (2η+1)² window, eqs. 2.33–2.35 (errata: one window).
+      double sx = 0, sy = 0, s = 0;
+      for (int yy = std::max(py - c.eta_px, 0); yy <= std::min(py + c.eta_px, H - 1); ++yy) {
+        for (int xx = std::max(px - c.eta_px, 0); xx <= std::min(px + c.eta_px, W - 1); ++xx) {
+          const double v = (dn(xx, yy) - frame.meta.black_level_dn) / frame.meta.gain_dn_per_e;
+          sx += (xx + 0.5) * v, sy += (yy + 0.5) * v, s += v;
+          consumed[static_cast<size_t>(yy) * W + xx] = 1;
+        }
+      }
+      // The rest of this star's bright region is not another star.
+      std::vector<std::pair<int, int>> stack{{x, y}};
+      while (!stack.empty()) {
+        const auto [cx, cy] = stack.back();
+        stack.pop_back();
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = cx + dx, ny = cy + dy;
+            if (!bright(nx, ny) || consumed[static_cast<size_t>(ny) * W + nx] == 2) continue;
+            consumed[static_cast<size_t>(ny) * W + nx] = 2;
+            stack.push_back({nx, ny});
+          }
+        }
+      }
+      if (!(s > 0)) continue;
+      c.x_px = frame.meta.origin_x_px + sx / s;
+      c.y_px = frame.meta.origin_y_px + sy / s;
+      c.sum_e = s;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+MeasureResult MeasureStars(const detector::Frame& frame, const MeasureOptions& options) {
+  MeasureResult result;
+  const DetectionResult det = DetectStars(frame, options.detection);
+  result.message = det.message;
+  result.stars.reserve(det.stars.size());
+  for (const Detection& d : det.stars) {
+    StarMeasurement m;
+    m.detection = d;
+    const Stamp stamp = ExtractStamp(frame, d.peak_x, d.peak_y, options.stamp);
+    m.centroid = EstimateCentroid(stamp, options.centroid);
+    result.stars.push_back(m);
+  }
+  return result;
+}
+
+}  // namespace starsim::calib

@@ -1,0 +1,63 @@
+#include "calib/lab_model.h"
+
+#include <stdexcept>
+
+namespace starsim::calib {
+
+namespace {
+
+struct ParamInfo {
+  const char* name;
+  const char* unit;
+};
+
+constexpr ParamInfo kInfo[kLabParamCount] = {
+    {"F_P", "1"},      {"F_S", "1"},       {"S_Px", "m"},   {"S_Py", "m"},   {"S_Pz", "m"},
+    {"Phi_s", "rad"},  {"Theta_s", "rad"}, {"Psi_s", "rad"}, {"Phi_pl", "rad"}, {"Theta_pl", "rad"},
+    {"D_pl", "m"},     {"OA_x", "px"},     {"OA_y", "px"},  {"K", "1"},
+};
+
+}  // namespace
+
+const char* LabParamName(int index) { return (index >= 0 && index < kLabParamCount) ? kInfo[index].name : "?"; }
+const char* LabParamUnit(int index) { return (index >= 0 && index < kLabParamCount) ? kInfo[index].unit : "?"; }
+
+void ValidateLabParams(const LabParams& lp) {
+  for (int i = 0; i < kLabParamCount; ++i) {
+    if (!std::isfinite(lp[i])) throw std::invalid_argument(std::string("lab parameter ") + kInfo[i].name + " is not finite");
+  }
+  if (lp[kFP] <= 0.0) throw std::invalid_argument("lab parameter F_P must be > 0");
+  if (lp[kFS] <= 0.0) throw std::invalid_argument("lab parameter F_S must be > 0");
+  if (lp[kDPl] <= 0.0) throw std::invalid_argument("lab parameter D_pl must be > 0 (screen in front of the projector)");
+  if (std::fabs(lp[kPhiPl]) >= M_PI / 2 || std::fabs(lp[kThetaPl]) >= M_PI / 2) {
+    throw std::invalid_argument("lab parameters Phi_pl, Theta_pl must lie in (-90°, 90°)");
+  }
+}
+
+bool ForwardSensorDirection(const LabParams& lp, const LabModelConstants& c, double u_px, double v_px,
+                            Eigen::Vector3d* direction_sensor) {
+  Eigen::Vector2d ideal;
+  if (!ForwardIdealSensorPx(lp, c, Eigen::Vector2d(u_px, v_px), &ideal)) return false;
+  const double f_px = lab_detail::SensorFocalPx(lp.data(), c);
+  *direction_sensor = Eigen::Vector3d((ideal.x() - 0.5 * c.sensor_width_px) / f_px,
+                                      (ideal.y() - 0.5 * c.sensor_height_px) / f_px, 1.0)
+                          .normalized();
+  return true;
+}
+
+bool ForwardIdealSensorPx(const LabParams& lp, const LabModelConstants& c, const Eigen::Vector2d& projector_px,
+                          Eigen::Vector2d* ideal_px) {
+  return ForwardIdealSensorPx<double>(lp.data(), c, projector_px.x(), projector_px.y(), ideal_px->data());
+}
+
+bool ForwardImagedSensorPx(const LabParams& lp, const LabModelConstants& c, const Eigen::Vector2d& projector_px,
+                           Eigen::Vector2d* imaged_px) {
+  return ForwardImagedSensorPx<double>(lp.data(), c, projector_px.x(), projector_px.y(), imaged_px->data());
+}
+
+bool InverseProjectorPx(const LabParams& lp, const LabModelConstants& c, const Eigen::Vector2d& imaged_px,
+                        Eigen::Vector2d* projector_px) {
+  return InverseProjectorPx<double>(lp.data(), c, imaged_px.data(), projector_px->data());
+}
+
+}  // namespace starsim::calib

@@ -1,0 +1,174 @@
+// The ray-traced lab rig (sim/lab_rig.h) against the thesis's analytic model
+// (calib/lab_model.h, an independent implementation): issue 6 acceptance 1
+// (agreement within 0.001 px over the grid) and 4 (bad rig input).
+#include "sim/lab_rig.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "calib/lab_model.h"
+#include "core/errors.h"
+#include "sim/lab_patterns.h"
+
+namespace starsim::sim {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// An ideal rig in the model's sense (no projector distortion, flat screen)
+// that still has every effect the model describes: zoom, keystone from both
+// misalignments, sensor distortion about an off-centre OA.
+LabRigParams IdealRig() {
+  LabRigParams r;
+  r.projector.focal_length_m = 22.1e-3 * 1.013;  // F_P = 1.013 (zoom)
+  r.screen.distance_m = 1.5;
+  r.screen.tilt_x_rad = 2.0 * kDeg;
+  r.screen.tilt_y_rad = -3.0 * kDeg;
+  r.sensor.position_m = Eigen::Vector3d(0.15, 0.05, 0.02);
+  r.sensor.phi_rad = 1.8 * kDeg;
+  r.sensor.theta_rad = -5.5 * kDeg;
+  r.sensor.psi_rad = 0.7 * kDeg;
+  r.sensor.camera.focal_length_m = 12e-3 * 0.994;  // F_S = 0.994
+  r.sensor.camera.distortion.model = optics::DistortionModel::kThesisRadial;
+  r.sensor.camera.distortion.k = 0.03;
+  r.sensor.camera.distortion.center_x_px = 1310.0;
+  r.sensor.camera.distortion.center_y_px = 960.0;
+  return r;
+}
+
+// The rig's truth in the 14 lab parameters (the mapping docs/lab.md states).
+calib::LabParams ModelParams(const LabRigParams& r) {
+  calib::LabParams lp{};
+  lp[calib::kFP] = r.projector.focal_length_m / r.projector.nominal_focal_length_m;
+  lp[calib::kFS] = r.sensor.camera.focal_length_m / r.sensor.nominal_focal_length_m;
+  lp[calib::kSPx] = r.sensor.position_m.x();
+  lp[calib::kSPy] = r.sensor.position_m.y();
+  lp[calib::kSPz] = r.sensor.position_m.z();
+  lp[calib::kPhiS] = r.sensor.phi_rad;
+  lp[calib::kThetaS] = r.sensor.theta_rad;
+  lp[calib::kPsiS] = r.sensor.psi_rad;
+  lp[calib::kPhiPl] = r.screen.tilt_x_rad;
+  lp[calib::kThetaPl] = r.screen.tilt_y_rad;
+  lp[calib::kDPl] = r.screen.distance_m;
+  lp[calib::kOAx] = r.sensor.camera.distortion.center_x_px;
+  lp[calib::kOAy] = r.sensor.camera.distortion.center_y_px;
+  lp[calib::kK] = r.sensor.camera.distortion.k;
+  return lp;
+}
+
+// Largest sensor-position difference between ray tracing and the model
+// over the 20 × 15 grid of Table 2.2 plus the LCD corners.
+double WorstDifferencePx(const LabRigParams& params, double* worst_direction_rad) {
+  const LabRig rig(params);
+  const calib::LabParams lp = ModelParams(params);
+  const calib::LabModelConstants c;
+  auto points = GridPoints(1024, 768, 20, 15);
+  for (double u : {0.0, 1024.0}) {
+    for (double v : {0.0, 768.0}) points.emplace_back(u, v);
+  }
+  double worst = 0.0, worst_dir = 0.0;
+  for (const auto& p : points) {
+    const auto truth = rig.TraceProjectorPoint(p);
+    EXPECT_TRUE(truth.has_value());
+    if (!truth) continue;
+    EXPECT_TRUE(truth->on_detector);
+    Eigen::Vector2d model;
+    EXPECT_TRUE(calib::ForwardImagedSensorPx(lp, c, p, &model));
+    worst = std::max(worst, (model - truth->sensor_px).norm());
+    Eigen::Vector3d dir;
+    EXPECT_TRUE(calib::ForwardSensorDirection(lp, c, p.x(), p.y(), &dir));
+    worst_dir = std::max(worst_dir, dir.cross(truth->direction_sensor).norm());
+  }
+  if (worst_direction_rad) *worst_direction_rad = worst_dir;
+  return worst;
+}
+
+TEST(LabRig, RayTracedGridMatchesTheThesisForwardModel) {
+  double worst_dir = 0.0;
+  const double worst = WorstDifferencePx(IdealRig(), &worst_dir);
+  std::printf("ideal rig, 304 points: worst |ray traced - model| = %.3g px, direction %.3g rad\n", worst, worst_dir);
+  EXPECT_LT(worst, 1e-3);  // issue 6, acceptance 1
+  EXPECT_LT(worst_dir, 1e-3 * 2.2e-6 / 12e-3);
+}
+
+TEST(LabRig, FlatMeshScreenAlsoMatches) {
+  LabRigParams r = IdealRig();
+  r.screen.shape = ScreenShape::kMesh;
+  r.screen.mesh_cells = 64;
+  EXPECT_LT(WorstDifferencePx(r, nullptr), 1e-3);
+}
+
+TEST(LabRig, CurvedScreenDepartsFromTheModel) {
+  // A 30 m bow sags 0.25 mm at 0.12 m from the centre: the sensor, 0.15 m to
+  // the side, sees the point displaced by ≈ 0.25 mm × 0.1 / 1.5 m ≈ 0.1 px.
+  LabRigParams r = IdealRig();
+  r.screen.shape = ScreenShape::kMesh;
+  r.screen.curvature_radius_m = 30.0;
+  r.screen.mesh_cells = 256;
+  const double worst = WorstDifferencePx(r, nullptr);
+  std::printf("curved screen (R = 30 m): worst |ray traced - model| = %.3g px\n", worst);
+  EXPECT_GT(worst, 0.02);
+}
+
+TEST(LabRig, ProjectorRayInvertsToItsLcdPosition) {
+  LabRigParams r = IdealRig();
+  r.projector.distortion.model = optics::DistortionModel::kBrownConrady;
+  r.projector.distortion.k1 = -0.05;
+  const LabRig rig(r);
+  for (double u : {3.0, 512.0, 1000.0}) {
+    for (double v : {10.0, 700.0}) {
+      const auto back = rig.LcdFromProjectorDirection(rig.ProjectorRayDirection({u, v}));
+      ASSERT_TRUE(back.has_value());
+      EXPECT_NEAR(back->x(), u, 1e-9);
+      EXPECT_NEAR(back->y(), v, 1e-9);
+    }
+  }
+}
+
+// Acceptance 4: each bad rig is rejected naming its key.
+void ExpectRejected(const LabRigParams& r, const std::string& key_part, const std::string& problem_part) {
+  try {
+    const LabRig rig(r, "rig.yaml");
+    ADD_FAILURE() << "accepted a bad rig (expected " << key_part << ")";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("rig.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find(key_part), std::string::npos) << what;
+    EXPECT_NE(what.find(problem_part), std::string::npos) << what;
+    std::printf("rejected: %s\n", what.c_str());
+  }
+}
+
+TEST(LabRig, RejectsBadRigs) {
+  LabRigParams r = IdealRig();
+  r.screen.distance_m = -1.5;
+  ExpectRejected(r, "screen.distance_m", "behind the projector");
+  r = IdealRig();
+  r.screen.tilt_y_rad = 86.0 * kDeg;
+  ExpectRejected(r, "screen.tilt", "projection cone");
+  r = IdealRig();
+  r.sensor.position_m = Eigen::Vector3d(0.1, 0.0, 2.5);
+  ExpectRejected(r, "sensor.position_m", "behind the screen");
+  r = IdealRig();
+  r.sensor.theta_rad = 170.0 * kDeg;
+  ExpectRejected(r, "sensor.euler_123_deg", "cannot see");
+  r = IdealRig();
+  r.sensor.psi_rad = std::nan("");
+  ExpectRejected(r, "sensor.euler_123_deg[2]", "not finite");
+  r = IdealRig();
+  r.screen.tilt_x_rad = std::numeric_limits<double>::infinity();
+  ExpectRejected(r, "screen.tilt_x_deg", "not finite");
+  r = IdealRig();
+  r.screen.width_m = 0.3;
+  ExpectRejected(r, "screen.width_m", "spills off");
+  r = IdealRig();
+  r.projector.fill_factor = 0.0;
+  ExpectRejected(r, "projector.fill_factor", "out of range");
+}
+
+}  // namespace
+}  // namespace starsim::sim
