@@ -121,14 +121,11 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
                                                      camera_.params().optics_transmission);
     for (int c = 0; c < 3; ++c) out.sky_e_per_px[c] = rate[c] * scene.exposure_s;
   }
-  const double dark_e = detector_.DarkElectrons(scene.exposure_s);
   Image<float> light_e = out.expected_star_e;
-  out.expected_e = Image<float>(win.width_px, win.height_px);
   for (int y = 0; y < win.height_px; ++y) {
     for (int x = 0; x < win.width_px; ++x) {
       const int c = static_cast<int>(detector::ChannelAt(bayer, x + win.x0_px, y + win.y0_px));
       light_e.at(x, y) += static_cast<float>(out.sky_e_per_px[c]);
-      out.expected_e.at(x, y) = light_e.at(x, y) + static_cast<float>(dark_e);
     }
   }
 
@@ -142,6 +139,8 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
   exposure.origin_x_px = win.x0_px;
   exposure.origin_y_px = win.y0_px;
   exposure.threads = request.threads;
+  // The truth per pixel includes this sensor's PRNU and dark-current map.
+  out.expected_e = detector_.ExpectedElectrons(light_e, exposure);
   out.frame = detector_.Expose(light_e, exposure);
   out.frame.meta.pitch_x_m = out.frame.meta.pitch_y_m = camera_.params().pitch_m;
   return out;

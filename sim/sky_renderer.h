@@ -72,7 +72,7 @@ struct StarTruth {
 
 struct SkyFrame {
   detector::Frame frame;
-  Image<float> expected_e;        // mean electrons per pixel: stars + sky + dark
+  Image<float> expected_e;        // mean electrons per pixel: PRNU × (stars + sky) + dark map (before the full well)
   Image<float> expected_star_e;   // mean electrons per pixel from stars alone
   std::vector<StarTruth> stars;   // centres on the window (the detector), brightest first
   std::array<double, 3> sky_e_per_px{};  // background electrons per pixel per channel
