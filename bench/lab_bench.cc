@@ -2,7 +2,11 @@
 // of the default lab rig (scenarios/default_lab.yaml: flat screen, 8 x 6 BVN
 // grid, screen door, thesis-radial sensor distortion) at 16 samples per
 // pixel, expected electrons only (no detector noise, no file I/O), on 1 and
-// 2 threads; rays/s counts one Embree ray per sample.
+// 2 threads. pixel_samples_per_s counts every sensor pixel × samples (what
+// the frame delivers); traced_rays_per_s counts the rays actually traced:
+// one chief ray per pixel for the culling pre-pass plus the samples of the
+// pixels that see the projected image (non-zero output), the culled ones
+// being exactly dark.
 //
 //   build/bench/lab_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=false
 #include <benchmark/benchmark.h>
@@ -25,15 +29,21 @@ void BM_LabRenderFrame(benchmark::State& state) {
   starsim::sim::LabRenderRequest req;
   req.samples_per_pixel = static_cast<int>(state.range(1));
   req.threads = static_cast<int>(state.range(0));
+  double lit_pixels = 0;
   for (auto _ : state) {
     auto e = renderer.RenderElectrons(values, req);
     benchmark::DoNotOptimize(e.data.data());
     ++req.frame;
+    lit_pixels = 0;
+    for (float v : e.data) lit_pixels += v != 0.0f;
   }
-  const double rays = static_cast<double>(sc.rig.sensor.camera.width_px) * sc.rig.sensor.camera.height_px *
-                      static_cast<double>(req.samples_per_pixel);
-  state.counters["rays_per_s"] = benchmark::Counter(rays * static_cast<double>(state.iterations()),
-                                                    benchmark::Counter::kIsRate);
+  const double pixels = static_cast<double>(sc.rig.sensor.camera.width_px) * sc.rig.sensor.camera.height_px;
+  const double iterations = static_cast<double>(state.iterations());
+  state.counters["pixel_samples_per_s"] =
+      benchmark::Counter(pixels * req.samples_per_pixel * iterations, benchmark::Counter::kIsRate);
+  state.counters["traced_rays_per_s"] =
+      benchmark::Counter((pixels + lit_pixels * req.samples_per_pixel) * iterations, benchmark::Counter::kIsRate);
+  state.counters["lit_fraction"] = lit_pixels / pixels;
 }
 BENCHMARK(BM_LabRenderFrame)->Args({1, 16})->Args({2, 16})->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -299,6 +299,7 @@ CentroidEstimate FitEstimate(const Stamp& s, const CentroidOptions& o, bool ml) 
 
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  po.disable_all_safety_checks = true;  // one block, built here
   ceres::Problem problem(po);
   problem.AddResidualBlock(new StampCost(use, s.groups, ml), nullptr, q.data());
   const double lo_x = s.peak_x - s.half_px, hi_x = s.peak_x + s.half_px + 1.0;
@@ -313,7 +314,7 @@ CentroidEstimate FitEstimate(const Stamp& s, const CentroidOptions& o, bool ml) 
     for (int g = 0; g < s.groups; ++g) problem.SetParameterLowerBound(q.data(), 3 + g, 0.0);
   }
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 3 + groups unknowns: the fastest exact solver
   so.max_num_iterations = o.max_iterations;
   so.function_tolerance = 1e-12;
   so.gradient_tolerance = 1e-14;

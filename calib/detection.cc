@@ -314,10 +314,10 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
           }
         }
         if (!is_max) continue;
-        int k = 0;
+        int nr = 0;
         for (int dy = -3; dy <= 3; ++dy) {
           for (int dx = -3; dx <= 3; ++dx) {
-            if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[k++] = rs[(y + dy) * rw + x + dx];
+            if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[nr++] = rs[(y + dy) * rw + x + dx];
           }
         }
         std::nth_element(ring.begin(), ring.begin() + 12, ring.end());
@@ -347,8 +347,8 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
         double low = std::min(va, vb);
         const int steps = static_cast<int>(std::ceil(std::hypot(candidates[b].xl - candidates[a].xl, candidates[b].yl - candidates[a].yl))) * 2;
         double path_min = low;
-        for (int k = 1; k < steps; ++k) {
-          const double f = static_cast<double>(k) / steps;
+        for (int step = 1; step < steps; ++step) {
+          const double f = static_cast<double>(step) / steps;
           path_min = std::min(path_min, at(candidates[a].xl + f * (candidates[b].xl - candidates[a].xl),
                                            candidates[a].yl + f * (candidates[b].yl - candidates[a].yl)));
         }

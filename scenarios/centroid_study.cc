@@ -301,8 +301,8 @@ void RunCentroidStudy(const SkyScenario& scenario, const CentroidStudyOptions& o
         }
         crb2 += smp.crb * smp.crb, snr_v += smp.snr;
       }
-      const double crb = std::sqrt(crb2 / samples.size());
-      snr_v /= samples.size();
+      const double crb = std::sqrt(crb2 / static_cast<double>(samples.size()));
+      snr_v /= static_cast<double>(samples.size());
       for (size_t m = 0; m < kMethods.size(); ++m) {
         snr << Num(defocus_um) << "," << Num(sigma) << "," << Num(o.v_mag[iv]) << "," << Num(snr_v) << "," << kMethods[m]
             << "," << Num(st[m].Rms()) << "," << Num(st[m].BiasX()) << "," << Num(crb) << "," << Num(st[m].Rms() / crb)
@@ -485,9 +485,9 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
   std::ostringstream summary;
   summary << "frames " << o.frames << "\n"
           << "stars with SNR >= " << Num(o.snr_min) << ": " << total_eligible << ", found " << total_found << " ("
-          << Num(100.0 * total_found / std::max(total_eligible, 1L)) << " %)\n"
+          << Num(100.0 * static_cast<double>(total_found) / static_cast<double>(std::max(total_eligible, 1L))) << " %)\n"
           << "  of them with no other star within 4 px: " << total_isolated << ", found " << total_isolated_found << " ("
-          << Num(100.0 * total_isolated_found / std::max(total_isolated, 1L)) << " %)\n"
+          << Num(100.0 * static_cast<double>(total_isolated_found) / static_cast<double>(std::max(total_isolated, 1L))) << " %)\n"
           << "false detections: " << total_false << " (" << Num(double(total_false) / o.frames) << " per frame)\n"
           << "psf model: " << scenario.psf.model << " (the bound uses a Gaussian of the scenario's defocus)\n"
           << "centroid chi2 per axis vs CRB (SNR >= 20, matched, unsaturated, no star within 10 px, truth = chief ray): " << Num(chi2_n ? chi2_sum / chi2_n : NAN)

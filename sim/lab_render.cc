@@ -232,6 +232,48 @@ Image<float> LabRenderer::RenderElectrons(const Image<float>& values, const LabR
   const uint64_t key = SplitMix64(SplitMix64(req.seed ^ 0x1AB5EED5ull) + req.frame);
   const SampleSets sets = MakeSampleSets(n, key, static_cast<float>(aperture_r));
 
+  // Culling pre-pass: one chief ray (lens centre) per pixel. A pixel is
+  // dark when its chief ray meets the screen more than `margin` projector
+  // pixels outside the projected image: margin = 3 × (defocus blur radius
+  // a |z − s_f| / s_f + 1.5 × the pixel's footprint p z / v) in projector
+  // pixels at the hit, + 2. The factor 3 covers oblique screens.
+  std::vector<uint8_t> lit(static_cast<size_t>(width) * height, 1);
+  if (req.cull_dark_pixels) {
+    ParallelFor(height, ResolveThreadCount(req.threads), [&](int64_t row_begin, int64_t row_end) {
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      for (int64_t y = row_begin; y < row_end; ++y) {
+        for (int x = 0; x < width; ++x) {
+          Eigen::Vector2d centre(x + 0.5, static_cast<double>(y) + 0.5);
+          if (sensor_distorted) centre = cam.distortion().IdealFromDistorted(centre);
+          const float xi = static_cast<float>((centre.x() - pp_px.x()) * pitch);
+          const float yi = static_cast<float>((centre.y() - pp_px.y()) * pitch);
+          const float dsx = xi * focus_scale, dsy = yi * focus_scale;
+          RTCRayHit rh;
+          rh.ray.org_x = s_px, rh.ray.org_y = s_py, rh.ray.org_z = s_pz;
+          rh.ray.dir_x = r00 * dsx + r01 * dsy + r02 * s_f_f;
+          rh.ray.dir_y = r10 * dsx + r11 * dsy + r12 * s_f_f;
+          rh.ray.dir_z = r20 * dsx + r21 * dsy + r22 * s_f_f;
+          rh.ray.tnear = 0.0f, rh.ray.tfar = kInfinity, rh.ray.time = 0.0f, rh.ray.mask = 0xFFFFFFFFu;
+          rh.ray.id = 0, rh.ray.flags = 0;
+          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+          rtcIntersect1(scene, &ctx, &rh);
+          if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // not culled: render it
+          const float t = rh.ray.tfar;
+          const float hz = rh.ray.org_z + t * rh.ray.dir_z;
+          if (!(hz > 0.0f)) continue;
+          const float lx = cx_proj + f_proj_px * (rh.ray.org_x + t * rh.ray.dir_x) / hz;
+          const float ly = cy_proj + f_proj_px * (rh.ray.org_y + t * rh.ray.dir_y) / hz;
+          const double z_sensor = static_cast<double>(t) * s_f;  // the direction's sensor-z is s_f
+          const double blur_m = aperture_r * std::fabs(z_sensor - s_f) / s_f + 1.5 * pitch * z_sensor / v_m;
+          const double margin = 3.0 * blur_m * f_proj_px / hz + 2.0;
+          const bool outside = lx < -margin || ly < -margin || lx > proj_w + margin || ly > proj_h + margin;
+          if (outside && !projector_distorted) lit[static_cast<size_t>(y) * width + x] = 0;
+        }
+      }
+    });
+  }
+
   Image<float> out(width, height, 0.0f);
   ParallelFor(height, ResolveThreadCount(req.threads), [&](int64_t row_begin, int64_t row_end) {
     RTCIntersectContext context;
@@ -250,6 +292,7 @@ Image<float> LabRenderer::RenderElectrons(const Image<float>& values, const LabR
     for (int64_t y = row_begin; y < row_end; ++y) {
       for (int x = 0; x < width; ++x) {
         const uint64_t pixel = static_cast<uint64_t>(y) * width + x;
+        if (!lit[pixel]) continue;  // exactly 0, as every sample would give
         const SamplePoint* set = sets.Pick(SplitMix64(key ^ pixel));
         // The pixel's corner in the ideal image (metres from the principal
         // point) and the ideal-from-distorted Jacobian across the pixel:

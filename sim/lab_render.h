@@ -49,6 +49,10 @@ namespace starsim::sim {
 struct LabRenderRequest {
   double exposure_s = 1e-3;
   int samples_per_pixel = 16;  // a perfect square, 1..1024
+  // Skip pixels whose chief ray lands well outside the projected image
+  // (their light is exactly 0; the margin covers defocus and the pixel's
+  // footprint). Off renders every pixel — the test that culling is exact.
+  bool cull_dark_pixels = true;
   uint64_t seed = 1;
   uint64_t frame = 0;          // part of the sampling key
   int threads = 0;             // 0 = all cores; never changes the output

@@ -179,6 +179,26 @@ TEST(LabRender, SameOutputOnAnyThreadCount) {
   EXPECT_EQ(a.data, b.data);
 }
 
+TEST(LabRender, CullingDarkPixelsChangesNoPixel) {
+  // A wide sensor that sees the projected frame and the dark screen around
+  // it, tilted and defocused: culled and full renders are bit-identical.
+  LabRigParams params = SmallRig(true);
+  params.sensor.camera.width_px = 1200;
+  params.sensor.camera.height_px = 900;
+  const LabRig rig(params);
+  const LabRenderer renderer(rig, detector::DetectorParams{});
+  LabRenderRequest req;
+  req.samples_per_pixel = 4;
+  const auto culled = renderer.RenderElectrons(Image<float>(1024, 768, 0.7f), req);
+  req.cull_dark_pixels = false;
+  const auto full = renderer.RenderElectrons(Image<float>(1024, 768, 0.7f), req);
+  EXPECT_EQ(culled.data, full.data);
+  int64_t dark = 0;
+  for (float v : full.data) dark += v == 0.0f;
+  std::printf("culling: %lld of %zu pixels dark\n", static_cast<long long>(dark), full.data.size());
+  EXPECT_GT(dark, static_cast<int64_t>(full.data.size() / 10));  // the test exercises culling
+}
+
 TEST(LabRender, RejectsBadRequests) {
   const LabRig rig(SmallRig(false));
   const LabRenderer renderer(rig, detector::DetectorParams{});
