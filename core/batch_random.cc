@@ -14,7 +14,9 @@ constexpr uint32_t kPhiloxW0 = 0x9E3779B9u, kPhiloxW1 = 0xBB67AE85u;
 }  // namespace
 
 // Integer arithmetic only, so every clone gives the same words.
+#ifndef STARSIM_NO_TARGET_CLONES
 __attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
 void Philox4x32Rows(uint64_t seed, uint32_t stream, uint64_t trial, uint64_t frame, uint64_t first_pixel,
                     size_t n, PhiloxWords* out) {
   STARSIM_CHECK(trial < (uint64_t{1} << 32) && frame < (uint64_t{1} << 32));

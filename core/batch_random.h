@@ -94,22 +94,23 @@ class PoissonTables {
   // exp_neg_frac = ExpNegUnit(mean − ⌊mean⌋).
   int Sample(double mean, double exp_neg_frac, uint32_t word_int, uint32_t word_frac) const {
     const int level = static_cast<int>(mean);
-    const uint64_t* cdf = cdf_.data() + static_cast<size_t>(level) * kCdfLength;
-    // The guide cell almost always holds no CDF step: one compare, rarely a loop.
-    int k = guide_[static_cast<size_t>(level) * kGuideSize + (word_int >> (32 - kGuideBits))];
-    k += word_int >= cdf[k];
-    while (word_int >= cdf[k]) ++k;
-    return k + SampleFraction(mean - level, exp_neg_frac, word_frac);
+    return SampleLevel(level, word_int) + SampleFraction(mean - level, exp_neg_frac, word_frac);
   }
 
- private:
-  static constexpr int kGuideBits = 12;
-  static constexpr int kGuideSize = 1 << kGuideBits;
-  static constexpr int kCdfLength = 192;  // CDF(k) reaches 1 − 2^-33 by k < 192 for μ < 64
-  PoissonTables();
-  // Inversion for a mean f below 1: the first five CDF steps branch-free,
-  // the rest (probability < 0.004) by the sequential search.
+  // Poisson(level) for an integer level in [0, kMaxTableMean) from one word.
+  int SampleLevel(int level, uint32_t word) const {
+    const uint64_t* cdf = cdf_.data() + static_cast<size_t>(level) * kCdfLength;
+    // The guide cell almost always holds no CDF step: one compare, rarely a loop.
+    int k = guide_[static_cast<size_t>(level) * kGuideSize + (word >> (32 - kGuideBits))];
+    k += word >= cdf[k];
+    while (word >= cdf[k]) ++k;
+    return k;
+  }
+
+  // Poisson(f) for a mean f below 1 by inversion: the first five CDF steps
+  // branch-free, the rest (probability < 0.004) by the sequential search.
   static int SampleFraction(double f, double exp_neg_f, uint32_t word) {
+    if (f <= 0.0) return 0;
     const double u = (static_cast<double>(word) + 0.5) * 0x1.0p-32;
     const double p1 = exp_neg_f * f, p2 = p1 * f * 0.5, p3 = p2 * f * (1.0 / 3.0), p4 = p3 * f * 0.25;
     const double c0 = exp_neg_f, c1 = c0 + p1, c2 = c1 + p2, c3 = c2 + p3, c4 = c3 + p4;
@@ -125,6 +126,11 @@ class PoissonTables {
     return k;
   }
 
+ private:
+  static constexpr int kGuideBits = 12;
+  static constexpr int kGuideSize = 1 << kGuideBits;
+  static constexpr int kCdfLength = 192;  // CDF(k) reaches 1 − 2^-33 by k < 192 for μ < 64
+  PoissonTables();
   std::vector<uint64_t> cdf_;   // ⌊2^32 · CDF_μ(k)⌋, last entry 2^32 (a sentinel)
   std::vector<uint8_t> guide_;  // smallest k with cdf[k] > j · 2^20: a lower bound for any word of cell j
 };
@@ -149,8 +155,9 @@ class ZigguratNormal {
     const int layer = static_cast<int>(word & 127u);
     const uint32_t magnitude = word >> 8;  // 24 bits
     if (magnitude < k_[layer]) {
-      const double x = magnitude * w_[layer];
-      return (word & 128u) ? -x : x;
+      // Branch-free sign: a random sign is a 50% misprediction as a branch.
+      const double sign = 1.0 - 2.0 * static_cast<double>((word >> 7) & 1u);
+      return sign * (magnitude * w_[layer]);
     }
     return Slow(word, fallback);
   }

@@ -199,6 +199,12 @@ struct FrameConstants {
 
 // One row of the window: the whole per-pixel chain, reading words from a
 // vectorised Philox batch.
+// Clones for wider vectors: the vectorised passes do the same IEEE
+// operations per element in every clone (no FMA: -ffp-contract=off), so the
+// frames are bit-identical whichever the CPU picks.
+#ifndef STARSIM_NO_TARGET_CLONES
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
 void ExposeRow(const DetectorParams& p, const FixedPattern& fp, const FrameConstants& fc,
                const ExposureRequest& r, const float* light_row, int width, int y, PhiloxWords& words,
                std::vector<double>& mean_e, std::vector<double>& exp_neg, uint16_t* out_row) {
@@ -227,35 +233,56 @@ void ExposeRow(const DetectorParams& p, const FixedPattern& fp, const FrameConst
       mean[x] = static_cast<double>(dark[x]) * fc.dark_scale_s;
     }
   }
-  // exp(−frac) for the tables' fractional part (only means below 64 use
-  // it). floor by the 2^52 rounding trick, branch-free so that it vectorises.
-  for (int x = 0; x < width; ++x) {
-    const double m = mean[x] < 64.0 ? mean[x] : 0.0;
-    double t = (m + 0x1.0p52) - 0x1.0p52;
-    t -= t > m ? 1.0 : 0.0;
-    eneg[x] = ExpNegUnit(m - t);
-  }
   Philox4x32Rows(r.seed, static_cast<uint32_t>(Stream::kPixelNoise), r.trial, r.frame, sensor_row + r.origin_x_px,
                  static_cast<size_t>(width), &words);
   const ZigguratNormal& zig = ZigguratNormal::Get();
   const PoissonTables& tables = PoissonTables::Get();
-  const CounterRng fallback_rng(r.seed, Stream::kShotNoise);
-  const double row_offset = fc.row_offset_e[sy];
+  // Three passes over the row, so that the arithmetic one vectorises:
+  //   A: electrons n ~ Poisson(μ), in place of the means (tables; PTRS above
+  //      them with the pixel's kShotNoise sequence);
+  //   B: the pre-amplifier and ADC normals (ziggurat; its rare slow cases
+  //      draw from the pixel's kReadNoise sequence);
+  //   C: full well, nonlinearity, offsets, gain, rounding, clipping.
+  // (Splitting A into a vectorised fraction pass and a table pass measured
+  // slower on SSE2.)
   for (int x = 0; x < width; ++x) {
-    const int sx = x + r.origin_x_px;
-    LazyDrawSequence fallback(fallback_rng, r.trial, r.frame, sensor_row + sx);
-    const double mean = mean_e[x];
-    double n_e = mean < PoissonTables::kMaxTableMean
-                     ? static_cast<double>(tables.Sample(mean, exp_neg[x], words.w0[x], words.w1[x]))
-                     : static_cast<double>(fallback.Get().Poisson(mean));
-    n_e = std::min(n_e, fc.full_well_e);
-    n_e -= fc.nonlinearity_per_e * n_e * n_e;
-    double signal_e = n_e + row_offset + fc.column_offset_e[sx];
-    if (fc.sigma_pre_e > 0) signal_e += fc.sigma_pre_e * zig.Sample(words.w2[x], fallback);
-    double dn = fc.black_dn + fc.gain_dn_per_e * signal_e;
-    if (p.adc_noise_dn > 0) dn += p.adc_noise_dn * zig.Sample(words.w3[x], fallback);
+    const double m = mean[x] < PoissonTables::kMaxTableMean ? mean[x] : 0.0;
+    double t = (m + 0x1.0p52) - 0x1.0p52;  // floor, branch-free, so that this loop vectorises
+    t -= t > m ? 1.0 : 0.0;
+    eneg[x] = ExpNegUnit(m - t);
+  }
+  const CounterRng shot_rng(r.seed, Stream::kShotNoise), read_rng(r.seed, Stream::kReadNoise);
+  const uint64_t first_pixel = sensor_row + r.origin_x_px;
+  double* __restrict n_e = mean;
+  for (int x = 0; x < width; ++x) {
+    const double m = mean[x];
+    n_e[x] = m < PoissonTables::kMaxTableMean
+                 ? static_cast<double>(tables.Sample(m, eneg[x], words.w0[x], words.w1[x]))
+                 : static_cast<double>(shot_rng.At(r.trial, r.frame, first_pixel + x).Poisson(m));
+  }
+  double* __restrict noise_e = eneg;  // electrons-equivalent noise before the gain
+  const double adc_e = p.adc_noise_dn / fc.gain_dn_per_e;
+  if (fc.sigma_pre_e > 0 || adc_e > 0) {
+    for (int x = 0; x < width; ++x) {
+      LazyDrawSequence fallback(read_rng, r.trial, r.frame, first_pixel + x);
+      double v = fc.sigma_pre_e > 0 ? fc.sigma_pre_e * zig.Sample(words.w2[x], fallback) : 0.0;
+      if (adc_e > 0) v += adc_e * zig.Sample(words.w3[x], fallback);
+      noise_e[x] = v;
+    }
+  } else {
+    for (int x = 0; x < width; ++x) noise_e[x] = 0.0;
+  }
+  const double* __restrict column = fc.column_offset_e.data() + r.origin_x_px;
+  const double row_offset = fc.row_offset_e[sy];
+  const double full_well = fc.full_well_e, beta = fc.nonlinearity_per_e, black = fc.black_dn, gain = fc.gain_dn_per_e;
+  const double max_dn = fc.max_dn;
+  for (int x = 0; x < width; ++x) {
+    double e = n_e[x] < full_well ? n_e[x] : full_well;
+    e -= beta * e * e;
+    double dn = black + gain * (e + row_offset + column[x] + noise_e[x]);
     // Round half up; the clamp first keeps the conversion defined.
-    out_row[x] = static_cast<uint16_t>(std::clamp(dn, 0.0, fc.max_dn) + 0.5);
+    dn = dn < 0.0 ? 0.0 : (dn > max_dn ? max_dn : dn);
+    out_row[x] = static_cast<uint16_t>(static_cast<int32_t>(dn + 0.5));
   }
 }
 

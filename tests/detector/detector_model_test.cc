@@ -187,14 +187,19 @@ TEST(DetectorFixedPattern, ColumnFpnIsAFixedOffsetPerColumn) {
   const Stats cols = Moments(fp.column_offset_e);
   EXPECT_NEAR(cols.var, 4.0, 4 * VarSeNormal(4.0, cols.n));
   // Each column's mean over 256 rows recovers its offset within σ_read/√256 (+ rounding).
-  double max_err = 0;
+  const double se = std::sqrt((1.0 + 1.0 / 12.0) / h);
+  double max_z = 0, chi2 = 0;
   for (int x = 0; x < w; ++x) {
     double m = 0;
     for (int y = 0; y < h; ++y) m += f.dn.at(x, y);
-    max_err = std::max(max_err, std::fabs(m / h - 100 - fp.column_offset_e[x]));
+    const double z = (m / h - 100 - fp.column_offset_e[x]) / se;
+    max_z = std::max(max_z, std::fabs(z));
+    chi2 += z * z;
   }
-  const double se = std::sqrt((1.0 + 1.0 / 12.0) / h);
-  EXPECT_LT(max_err, 4.5 * se);  // 4.5σ over 2048 columns: P(any exceeds) ≈ 1.4%
+  // Bonferroni over 2048 columns at 0.1%: 2048 · 2Φ(−z) = 1e-3 gives z = 5.03;
+  // and Σz² ~ χ²(2048), whose 0.1% tails are 2048 ± 3.09·√(2·2048).
+  EXPECT_LT(max_z, 5.03);
+  EXPECT_NEAR(chi2, w, 3.09 * std::sqrt(2.0 * w));
 }
 
 // Mean over columns of each row minus the frame mean: the row offsets.
