@@ -4,6 +4,8 @@
 // ≈ 12 e⁻/px), 100 stars of V = 3 … 7 at random positions, made once.
 #include <benchmark/benchmark.h>
 
+#include "core/memory.h"
+
 #include "calib/detection.h"
 #include "core/random.h"
 #include "tests/calib/synthetic_frame.h"
@@ -69,4 +71,11 @@ BENCHMARK(BM_ThesisPipeline)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  starsim::ReuseLargeAllocations();  // as the starsim command does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

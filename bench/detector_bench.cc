@@ -15,6 +15,8 @@
 //   build/bench/detector_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include "core/memory.h"
+
 #include <cmath>
 #include <random>
 
@@ -129,4 +131,11 @@ BENCHMARK(BM_StdPoissonChain)->Unit(benchmark::kMillisecond)->UseRealTime()->Ite
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  starsim::ReuseLargeAllocations();  // as the starsim command does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

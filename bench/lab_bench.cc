@@ -11,6 +11,8 @@
 //   build/bench/lab_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=false
 #include <benchmark/benchmark.h>
 
+#include "core/memory.h"
+
 #include "scenarios/lab_scenario.h"
 #include "sim/lab_patterns.h"
 #include "sim/lab_render.h"
@@ -72,4 +74,11 @@ BENCHMARK(BM_LabRigBuild)->Arg(0)->Arg(256)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  starsim::ReuseLargeAllocations();  // as the starsim command does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

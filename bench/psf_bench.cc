@@ -8,6 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/memory.h"
+
 #include "optics/seidel.h"
 #include "scenarios/run_sky.h"
 #include "scenarios/scenario.h"
@@ -83,4 +85,11 @@ BENCHMARK(BM_DefaultFrame)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  starsim::ReuseLargeAllocations();  // as the starsim command does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -15,12 +15,14 @@
 #include <CLI/CLI.hpp>
 
 #include "core/errors.h"
+#include "core/memory.h"
 #include "scenarios/commands.h"
 #include "scenarios/version.h"
 
 using starsim::InputError;
 
 int main(int argc, char** argv) {
+  starsim::ReuseLargeAllocations();
   CLI::App app{"starsim " + std::string(starsim::kVersion) +
                ": physically based star-scene simulator for star trackers.\n"
                "With no command, renders the embedded default scenario (thesis camera, Orion) into ./out."};

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "optics/spectrum.h"
 
 namespace starsim::sim {
@@ -53,6 +54,43 @@ std::vector<StarTruth> SkyRenderer::ProjectStars(const SkyScene& scene, double m
   return out;
 }
 
+void SkyRenderer::RenderStamps(const StarTruth& t, const Window& win, int row0, int row1, StampSums* sums,
+                               Image<float>* image) const {
+  const int sensor_w = camera_.params().width_px, sensor_h = camera_.params().height_px;
+  const detector::BayerPattern bayer = detector_.params().bayer;
+  const double b_v = catalog_.stars[t.star_index].b_v;
+  // The mosaic's colour by pixel parity (ChannelAt once per 2×2 cell).
+  int colour[2][2];
+  for (int py = 0; py < 2; ++py) for (int px = 0; px < 2; ++px) colour[py][px] = static_cast<int>(detector::ChannelAt(bayer, px, py));
+  for (int c = 0; c < 3; ++c) {
+    // Skip channels with no light; mono sensors use the green channel only.
+    if (t.expected_e[c] <= 0.0) continue;
+    if (bayer == detector::BayerPattern::kMono && c != 1) continue;
+    const optics::PsfStamp stamp = psf_.RenderStar(t.x_px, t.y_px, c, b_v);
+    for (int j = 0; j < stamp.height; ++j) {
+      const int y = stamp.y0 + j;
+      const double* row = stamp.fraction.data() + static_cast<size_t>(j) * stamp.width;
+      if (sums) {
+        for (int i = 0; i < stamp.width; ++i) {
+          const double e = row[i] * t.expected_e[c];
+          sums->light_e += e;
+          sums->light_x += e * (stamp.x0 + i + 0.5);
+          sums->light_y += e * (y + 0.5);
+          const int x = stamp.x0 + i;
+          if (c == 1 && y >= 0 && y < sensor_h && x >= 0 && x < sensor_w) sums->enclosed_g += row[i];
+        }
+      }
+      if (y < row0 || y >= row1) continue;
+      for (int i = 0; i < stamp.width; ++i) {
+        const int x = stamp.x0 + i;
+        if (x < win.x0_px || x >= win.x0_px + win.width_px) continue;
+        if (colour[y & 1][x & 1] != c) continue;
+        image->at(x - win.x0_px, y - win.y0_px) += static_cast<float>(row[i] * t.expected_e[c]);
+      }
+    }
+  }
+}
+
 SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request) const {
   const int sensor_w = camera_.params().width_px, sensor_h = camera_.params().height_px;
   Window win = request.window;
@@ -67,47 +105,41 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
   // centres are on it are listed in the truth.
   const std::vector<StarTruth> candidates = ProjectStars(scene, psf_.SupportRadiusPx() + 1.0);
   const double reach_px = psf_.SupportRadiusPx() + 1.0;
-  for (const StarTruth& t : candidates) {
-    // Stamp mode: a window renders only the stars whose stamps reach it.
-    if (t.x_px + reach_px < win.x0_px || t.x_px - reach_px > win.x0_px + win.width_px ||
-        t.y_px + reach_px < win.y0_px || t.y_px - reach_px > win.y0_px + win.height_px)
-      continue;
-    double enclosed[3] = {0, 0, 0};
-    double light_e = 0, light_x = 0, light_y = 0;  // for the rendered centroid
-    const double b_v = catalog_.stars[t.star_index].b_v;
-    for (int c = 0; c < 3; ++c) {
-      // Skip channels with no light; mono sensors use the green channel only.
-      if (t.expected_e[c] <= 0.0) continue;
-      if (bayer == detector::BayerPattern::kMono && c != 1) continue;
-      const optics::PsfStamp stamp = psf_.RenderStar(t.x_px, t.y_px, c, b_v);
-      for (int j = 0; j < stamp.height; ++j) {
-        const int y = stamp.y0 + j;
-        for (int i = 0; i < stamp.width; ++i) {
-          const double f = stamp.fraction[static_cast<size_t>(j) * stamp.width + i];
-          light_e += f * t.expected_e[c];
-          light_x += f * t.expected_e[c] * (stamp.x0 + i + 0.5);
-          light_y += f * t.expected_e[c] * (y + 0.5);
-        }
-        if (y < 0 || y >= sensor_h) continue;
-        for (int i = 0; i < stamp.width; ++i) {
-          const int x = stamp.x0 + i;
-          if (x < 0 || x >= sensor_w) continue;
-          const double f = stamp.fraction[static_cast<size_t>(j) * stamp.width + i];
-          enclosed[c] += f;
-          if (static_cast<int>(detector::ChannelAt(bayer, x, y)) != c) continue;
-          if (x < win.x0_px || y < win.y0_px || x >= win.x0_px + win.width_px ||
-              y >= win.y0_px + win.height_px)
-            continue;
-          out.expected_star_e.at(x - win.x0_px, y - win.y0_px) += static_cast<float>(f * t.expected_e[c]);
-        }
+  // Stamps in parallel, bit-identical on any thread count: the window's rows
+  // are cut into one band per thread; each band adds, in catalog order, the
+  // rows of every stamp that reach it (a stamp crossing a band edge is
+  // rendered by both bands), so every pixel sums the same terms in the same
+  // order as one thread would. A star's truth sums over its whole stamp are
+  // taken by the band holding its centre row.
+  std::vector<StampSums> sums(candidates.size());
+  const int bands = std::max(1, std::min(ResolveThreadCount(request.threads), win.height_px));
+  ParallelFor(bands, bands, [&](int64_t band_begin, int64_t band_end) {
+    for (int64_t band = band_begin; band < band_end; ++band) {
+      const int row0 = win.y0_px + static_cast<int>(band * win.height_px / bands);
+      const int row1 = win.y0_px + static_cast<int>((band + 1) * win.height_px / bands);
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        const StarTruth& t = candidates[k];
+        // Stamp mode: a window renders only the stars whose stamps reach it.
+        if (t.x_px + reach_px < win.x0_px || t.x_px - reach_px > win.x0_px + win.width_px ||
+            t.y_px + reach_px < row0 || t.y_px - reach_px > row1)
+          continue;
+        const int centre_row = std::clamp(static_cast<int>(std::floor(t.y_px)), win.y0_px, win.y0_px + win.height_px - 1);
+        const bool owner = centre_row >= row0 && centre_row < row1;
+        RenderStamps(t, win, row0, row1, owner ? &sums[k] : nullptr, &out.expected_star_e);
       }
     }
+  });
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const StarTruth& t = candidates[k];
     const bool in_window = t.x_px >= win.x0_px && t.y_px >= win.y0_px &&
                            t.x_px <= win.x0_px + win.width_px && t.y_px <= win.y0_px + win.height_px;
     if (in_window && camera_.InsideDetector({t.x_px, t.y_px})) {
       StarTruth listed = t;
-      listed.enclosed_fraction = enclosed[1];
-      if (light_e > 0) listed.centroid_x_px = light_x / light_e, listed.centroid_y_px = light_y / light_e;
+      listed.enclosed_fraction = sums[k].enclosed_g;
+      if (sums[k].light_e > 0) {
+        listed.centroid_x_px = sums[k].light_x / sums[k].light_e;
+        listed.centroid_y_px = sums[k].light_y / sums[k].light_e;
+      }
       out.stars.push_back(listed);
     }
   }

@@ -90,6 +90,16 @@ class SkyRenderer {
   std::vector<StarTruth> ProjectStars(const SkyScene& scene, double margin_px) const;
 
  private:
+  // A star's sums over its whole stamp, for the truth.
+  struct StampSums {
+    double enclosed_g = 0;                    // green fraction on the detector
+    double light_e = 0, light_x = 0, light_y = 0;  // for the rendered centroid
+  };
+  // Adds the sensor rows [row0, row1) of star t's stamps, every channel, to
+  // image (window coordinates); with sums, also its truth over the whole stamp.
+  void RenderStamps(const StarTruth& t, const Window& win, int row0, int row1, StampSums* sums,
+                    Image<float>* image) const;
+
   const Catalog& catalog_;
   const StarIndex& index_;
   const optics::Camera& camera_;
