@@ -104,6 +104,17 @@ TEST_F(SkyRendererTest, BitIdenticalOnOneAndTwoThreads) {
   const SkyFrame b = renderer_.Render(scene_, two);
   EXPECT_EQ(a.frame.dn.data, b.frame.dn.data);
   EXPECT_EQ(a.expected_e.data, b.expected_e.data);
+  // Stamps are added in row bands, one per thread: any count gives the same bits.
+  RenderRequest five = one;
+  five.threads = 5;
+  const SkyFrame c = renderer_.Render(scene_, five);
+  EXPECT_EQ(c.expected_star_e.data, a.expected_star_e.data);
+  EXPECT_EQ(c.frame.dn.data, a.frame.dn.data);
+  ASSERT_EQ(c.stars.size(), a.stars.size());
+  for (size_t i = 0; i < a.stars.size(); ++i) {
+    EXPECT_EQ(c.stars[i].centroid_x_px, a.stars[i].centroid_x_px);
+    EXPECT_EQ(c.stars[i].enclosed_fraction, a.stars[i].enclosed_fraction);
+  }
   RenderRequest other = one;
   other.seed = 78;
   EXPECT_NE(renderer_.Render(scene_, other).frame.dn.data, a.frame.dn.data);
