@@ -4,7 +4,6 @@
 // ≈ 12 e⁻/px), 100 stars of V = 3 … 7 at random positions, made once.
 #include <benchmark/benchmark.h>
 
-#include "core/memory.h"
 
 #include "calib/detection.h"
 #include "core/random.h"
@@ -71,11 +70,4 @@ BENCHMARK(BM_ThesisPipeline)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  starsim::ReuseLargeAllocations();  // as the starsim command does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc

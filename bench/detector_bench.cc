@@ -15,7 +15,6 @@
 //   build/bench/detector_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "core/memory.h"
 
 #include <cmath>
 #include <random>
@@ -131,11 +130,4 @@ BENCHMARK(BM_StdPoissonChain)->Unit(benchmark::kMillisecond)->UseRealTime()->Ite
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  starsim::ReuseLargeAllocations();  // as the starsim command does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc

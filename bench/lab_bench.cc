@@ -11,7 +11,6 @@
 //   build/bench/lab_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=false
 #include <benchmark/benchmark.h>
 
-#include "core/memory.h"
 
 #include "scenarios/lab_scenario.h"
 #include "sim/lab_patterns.h"
@@ -74,11 +73,4 @@ BENCHMARK(BM_LabRigBuild)->Arg(0)->Arg(256)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  starsim::ReuseLargeAllocations();  // as the starsim command does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc

@@ -8,7 +8,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/memory.h"
 
 #include "optics/seidel.h"
 #include "scenarios/run_sky.h"
@@ -85,11 +84,4 @@ BENCHMARK(BM_DefaultFrame)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  starsim::ReuseLargeAllocations();  // as the starsim command does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc

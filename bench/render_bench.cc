@@ -5,7 +5,6 @@
 //   build/bench/render_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
-#include "core/memory.h"
 
 #include "scenarios/run_sky.h"
 #include "scenarios/scenario.h"
@@ -56,11 +55,4 @@ BENCHMARK(BM_DetectorChainOnly)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  starsim::ReuseLargeAllocations();  // as the starsim command does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+// main(): bench/bench_main.cc
