@@ -7,6 +7,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
 
+#include "calib/detection.h"
 #include "core/errors.h"
 
 namespace starsim::calib {
@@ -58,22 +59,6 @@ double NormalInterval(double a, double b) {
 }
 
 double NormalPdf(double u) { return kInvSqrt2Pi * std::exp(-0.5 * u * u); }
-
-void CheckFrame(const detector::Frame& frame) {
-  if (frame.width() <= 0 || frame.height() <= 0 ||
-      frame.dn.data.size() != static_cast<size_t>(frame.width()) * frame.height()) {
-    throw InputError("frame", "dn", "image size does not match its pixel count",
-                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()) + " with " +
-                         std::to_string(frame.dn.data.size()) + " pixels",
-                     "width x height pixels, both > 0");
-  }
-  if (frame.meta.adc_bits < 1 || frame.meta.adc_bits > 16) {
-    throw InputError("frame", "adc_bits", "unsupported bit depth", std::to_string(frame.meta.adc_bits), "[1, 16]");
-  }
-  if (!std::isfinite(frame.meta.gain_dn_per_e) || frame.meta.gain_dn_per_e <= 0) {
-    throw InputError("frame", "gain_dn_per_e", "must be positive", FormatValue(frame.meta.gain_dn_per_e), "(0, inf)");
-  }
-}
 
 // Median and MAD-σ, then the mean of values within 3σ of the median.
 double ClippedMean(std::vector<double>& v) {
@@ -358,7 +343,7 @@ CentroidEstimate FitEstimate(const Stamp& s, const CentroidOptions& o, bool ml) 
 }  // namespace
 
 Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const StampOptions& options) {
-  CheckFrame(frame);
+  CheckFrameShape(frame);
   if (peak_x < 0 || peak_y < 0 || peak_x >= frame.width() || peak_y >= frame.height()) {
     throw InputError("frame", "peak", "peak pixel outside the frame",
                      std::to_string(peak_x) + "," + std::to_string(peak_y),

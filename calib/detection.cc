@@ -9,11 +9,7 @@
 
 namespace starsim::calib {
 
-namespace {
-
-// Size, bit depth and gain of a frame, and that its DN fit the ADC range and
-// are not all the same. Returns the number of saturated pixels.
-int ValidateFrame(const detector::Frame& frame) {
+void CheckFrameShape(const detector::Frame& frame) {
   if (frame.width() <= 0 || frame.height() <= 0 ||
       frame.dn.data.size() != static_cast<size_t>(frame.width()) * frame.height()) {
     throw InputError("frame", "dn", "image size does not match its pixel count",
@@ -21,15 +17,23 @@ int ValidateFrame(const detector::Frame& frame) {
                          std::to_string(frame.dn.data.size()) + " pixels",
                      "width x height pixels, both > 0");
   }
-  if (frame.width() < 8 || frame.height() < 8) {
-    throw InputError("frame", "size", "frame too small to find stars",
-                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()), ">= 8x8 pixels");
-  }
   if (frame.meta.adc_bits < 1 || frame.meta.adc_bits > 16) {
     throw InputError("frame", "adc_bits", "unsupported bit depth", std::to_string(frame.meta.adc_bits), "[1, 16]");
   }
   if (!std::isfinite(frame.meta.gain_dn_per_e) || frame.meta.gain_dn_per_e <= 0) {
     throw InputError("frame", "gain_dn_per_e", "must be positive", FormatValue(frame.meta.gain_dn_per_e), "(0, inf)");
+  }
+}
+
+namespace {
+
+// Size, bit depth and gain of a frame, and that its DN fit the ADC range and
+// are not all the same. Returns the number of saturated pixels.
+int ValidateFrame(const detector::Frame& frame) {
+  CheckFrameShape(frame);
+  if (frame.width() < 8 || frame.height() < 8) {
+    throw InputError("frame", "size", "frame too small to find stars",
+                     std::to_string(frame.width()) + "x" + std::to_string(frame.height()), ">= 8x8 pixels");
   }
   const int max_dn = frame.MaxDn();
   uint16_t lo = 0xffff, hi = 0;

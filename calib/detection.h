@@ -36,6 +36,10 @@
 
 namespace starsim::calib {
 
+// Throws InputError for a frame whose pixel count does not match its size,
+// whose bit depth is outside 1–16 or whose gain is not positive.
+void CheckFrameShape(const detector::Frame& frame);
+
 struct DetectionOptions {
   double k_sigma = 5.5;     // threshold in units of the smoothed-image noise (docs/centroiding.md)
   int tile_px = 128;        // background tile, full-resolution pixels (even)

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/hash.h"
 #include "detector/exr_io.h"
 #include "detector/fits_io.h"
 #include "detector/png_io.h"
@@ -300,14 +301,7 @@ LabScenario LoadLabScenario(const std::string& path) { return ParseLabScenario(R
 LabScenario DefaultLabScenario() { return ParseOnto(LabScenario{}, kDefaultLabScenarioYaml, kDefaultLabName); }
 
 std::string LabScenarioHash(const LabScenario& scenario) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-  for (unsigned char c : scenario.canonical_text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return Fnv1aHex(scenario.canonical_text);
 }
 
 calib::LabParams LabParamsFromRig(const sim::LabRigParams& r) {

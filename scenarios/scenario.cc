@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/hash.h"
 #include "scenarios/sections.h"
 
 namespace starsim::scenarios {
@@ -124,14 +125,7 @@ SkyScenario DefaultSkyScenario() {
 }
 
 std::string ScenarioHash(const SkyScenario& scenario) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : scenario.canonical_text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return Fnv1aHex(scenario.canonical_text);
 }
 
 sim::Attitude ScenarioAttitude(const SkyScenario& sc) {
