@@ -198,10 +198,9 @@ struct FrameConstants {
 };
 
 // One row of the window: the whole per-pixel chain, reading words from a
-// vectorised Philox batch.
-// Clones for wider vectors: the vectorised passes do the same IEEE
-// operations per element in every clone (no FMA: -ffp-contract=off), so the
-// frames are bit-identical whichever the CPU picks.
+// vectorised Philox batch. It is cloned for wider vectors; the vectorised
+// passes do the same IEEE operations per element in every clone (no FMA:
+// -ffp-contract=off), so the frames are bit-identical whichever the CPU picks.
 #ifndef STARSIM_NO_TARGET_CLONES
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
