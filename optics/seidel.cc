@@ -582,6 +582,29 @@ PsfStamp SeidelPsf::Render(double x_px, double y_px, int channel) const {
   return RenderStar(x_px, y_px, channel, kSolarBv);
 }
 
+namespace {
+
+// acc[k] = Σ_t w[t] · ptr[t][offset ± k]: the stamp's inner loop. Cloned for
+// wider vectors; every clone does the same float operations per element in
+// the same order (no FMA: -ffp-contract=off), so stamps are bit-identical
+// whichever the CPU picks.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void AccumulateTaps(const float* const* ptr, const float* wt, int taps, long offset, int inner_sign, int inner_n,
+                    float* __restrict acc) {
+  for (int k = 0; k < inner_n; ++k) acc[k] = 0.0f;
+  for (int t = 0; t < taps; ++t) {
+    const float* p = ptr[t] + offset;
+    const float w = wt[t];
+    if (inner_sign > 0) {
+      for (int k = 0; k < inner_n; ++k) acc[k] += w * p[k];
+    } else {
+      for (int k = 0; k < inner_n; ++k) acc[k] += w * p[-k];
+    }
+  }
+}
+
+}  // namespace
+
 PsfStamp SeidelPsf::RenderStar(double x_px, double y_px, int channel, double b_v) const {
   const int half = info_.window_half_px[channel];
   const int s = info_.samples_per_pixel;
@@ -660,16 +683,7 @@ PsfStamp SeidelPsf::RenderStar(double x_px, double y_px, int channel, double b_v
   const int inner_sign = swap ? uj : ui;
   std::vector<float> acc(inner_n);
   for (int o = 0; o < outer_n; ++o) {
-    std::fill(acc.begin(), acc.end(), 0.0f);
-    for (int t = 0; t < taps; ++t) {
-      const float* p = ptr[t] + o * outer_step;
-      const float w = wt[t];
-      if (inner_sign > 0) {
-        for (int k = 0; k < inner_n; ++k) acc[k] += w * p[k];
-      } else {
-        for (int k = 0; k < inner_n; ++k) acc[k] += w * p[-k];
-      }
-    }
+    AccumulateTaps(ptr.data(), wt.data(), taps, o * outer_step, inner_sign, inner_n, acc.data());
     if (!swap) {
       std::copy(acc.begin(), acc.end(), stamp.fraction.begin() + static_cast<size_t>(o) * stamp.width);
     } else {

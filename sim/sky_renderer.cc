@@ -113,10 +113,27 @@ SkyFrame SkyRenderer::Render(const SkyScene& scene, const RenderRequest& request
   // taken by the band holding its centre row.
   std::vector<StampSums> sums(candidates.size());
   const int bands = std::max(1, std::min(ResolveThreadCount(request.threads), win.height_px));
+  // Band edges that share the stamp rows equally (the sky is uneven); any
+  // edges give the same bits, these only balance the threads.
+  std::vector<double> load(win.height_px + 1, 0.0);
+  for (const StarTruth& t : candidates) {
+    if (t.x_px + reach_px < win.x0_px || t.x_px - reach_px > win.x0_px + win.width_px) continue;
+    const int r0 = std::clamp(static_cast<int>(std::floor(t.y_px - reach_px)) - win.y0_px, 0, win.height_px);
+    const int r1 = std::clamp(static_cast<int>(std::ceil(t.y_px + reach_px)) - win.y0_px, 0, win.height_px);
+    load[r0] += 1.0, load[r1] -= 1.0;
+  }
+  std::vector<int> edge(bands + 1, win.y0_px + win.height_px);
+  edge[0] = win.y0_px;
+  double total = 0, running = 0;
+  for (int y = 0; y < win.height_px; ++y) running += load[y], load[y] = running + 1e-3, total += load[y];
+  double cumulative = 0;
+  for (int y = 0, band = 1; y < win.height_px && band < bands; ++y) {
+    cumulative += load[y];
+    if (cumulative >= total * band / bands) edge[band++] = win.y0_px + y + 1;
+  }
   ParallelFor(bands, bands, [&](int64_t band_begin, int64_t band_end) {
     for (int64_t band = band_begin; band < band_end; ++band) {
-      const int row0 = win.y0_px + static_cast<int>(band * win.height_px / bands);
-      const int row1 = win.y0_px + static_cast<int>((band + 1) * win.height_px / bands);
+      const int row0 = edge[band], row1 = edge[band + 1];
       for (size_t k = 0; k < candidates.size(); ++k) {
         const StarTruth& t = candidates[k];
         // Stamp mode: a window renders only the stars whose stamps reach it.
