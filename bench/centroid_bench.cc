@@ -2,8 +2,10 @@
 // (issue 5, acceptance 5: < 30 ms). The frame is synthetic (default camera:
 // GRBG, 12 bit, gain 0.5 DN/e⁻, read noise 5 e⁻, σ ≈ 1.15 px, sky + dark
 // ≈ 12 e⁻/px), 100 stars of V = 3 … 7 at random positions, made once.
+// Results and the machine: docs/centroiding.md, "Measured", item 5.
 #include <benchmark/benchmark.h>
 
+#include <vector>
 
 #include "calib/detection.h"
 #include "core/random.h"
@@ -61,6 +63,23 @@ BENCHMARK(BM_DetectAndCentroid)
     ->Arg(static_cast<int>(calib::CentroidMethod::kGaussLsq))
     ->Arg(static_cast<int>(calib::CentroidMethod::kGaussMl))
     ->Unit(benchmark::kMillisecond);
+
+// The ML fit alone on the frame's 97 stamps, built-in LM (0) against Ceres (1).
+void BM_MlFitOnly(benchmark::State& state) {
+  const detector::Frame& f = FullFrame();
+  std::vector<calib::Stamp> stamps;
+  for (const calib::Detection& d : calib::DetectStars(f, calib::DetectionOptions{}).stars) {
+    stamps.push_back(calib::ExtractStamp(f, d.peak_x, d.peak_y, calib::StampOptions{}));
+  }
+  calib::CentroidOptions o;
+  o.solver = state.range(0) ? calib::FitSolver::kCeres : calib::FitSolver::kNative;
+  for (auto _ : state) {
+    for (const calib::Stamp& st : stamps) benchmark::DoNotOptimize(calib::EstimateCentroid(st, o).x_px);
+  }
+  state.counters["stars"] = static_cast<double>(stamps.size());
+  state.SetLabel(state.range(0) ? "ceres" : "native");
+}
+BENCHMARK(BM_MlFitOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_ThesisPipeline(benchmark::State& state) {
   const detector::Frame& f = FullFrame();

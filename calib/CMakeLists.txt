@@ -9,6 +9,6 @@ starsim_add_library(calib
     # detection, centroiding, Cramér–Rao bound, attitude
     detection.cc centroid.cc cramer_rao.cc attitude.cc mock_pattern.cc
     # lab forward model (eq. 2.1–2.25)
-    lab_model.cc
+    lab_model.cc lab_calibration.cc
   PUBLIC_DEPS starsim::core starsim::optics starsim::detector Eigen3::Eigen Ceres::ceres)
 target_link_libraries(starsim_calib PRIVATE nlohmann_json::nlohmann_json)

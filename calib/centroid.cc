@@ -117,23 +117,6 @@ struct ModelValue {
   double dx = 0, dy = 0, ds = 0;  // ∂μ/∂x, ∂μ/∂y, ∂μ/∂σ
 };
 
-ModelValue EvaluateModel(const StampPixel& p, const double* q) {
-  const double x = q[0], y = q[1], s = q[2], n = q[3 + p.group];
-  const double uxl = (p.x0 - x) / s, uxr = (p.x0 + p.size - x) / s;
-  const double uyl = (p.y0 - y) / s, uyr = (p.y0 + p.size - y) / s;
-  const double ax = NormalInterval(uxl, uxr), ay = NormalInterval(uyl, uyr);
-  const double pxl = NormalPdf(uxl), pxr = NormalPdf(uxr), pyl = NormalPdf(uyl), pyr = NormalPdf(uyr);
-  const double dax_dx = -(pxr - pxl) / s, day_dy = -(pyr - pyl) / s;
-  const double dax_ds = -(uxr * pxr - uxl * pxl) / s, day_ds = -(uyr * pyr - uyl * pyl) / s;
-  ModelValue m;
-  m.f = ax * ay;
-  m.mu = p.background_e + n * m.f;
-  m.dx = n * ay * dax_dx;
-  m.dy = n * ax * day_dy;
-  m.ds = n * (ay * dax_ds + ax * day_ds);
-  return m;
-}
-
 // Φ, 1 − Φ and φ at the integer pixel edges of a stamp along one axis, for
 // the current centre and width: the model is separable, so a stamp of n²
 // pixels needs 2n + 2 error functions per evaluation instead of 4 n².
@@ -146,8 +129,15 @@ struct EdgeTable {
     u.resize(n), cdf.resize(n), sf.resize(n), pdf.resize(n);
     for (size_t k = 0; k < n; ++k) {
       u[k] = (lo_edge + static_cast<double>(k) - centre) / sigma;
-      cdf[k] = 0.5 * std::erfc(-u[k] / M_SQRT2);
-      sf[k] = 0.5 * std::erfc(u[k] / M_SQRT2);
+      // One erfc per edge: the small tail exactly, the other as 1 − it
+      // (Interval never subtracts two values near 1).
+      if (u[k] > 0) {
+        sf[k] = 0.5 * std::erfc(u[k] / M_SQRT2);
+        cdf[k] = 1.0 - sf[k];
+      } else {
+        cdf[k] = 0.5 * std::erfc(-u[k] / M_SQRT2);
+        sf[k] = 1.0 - cdf[k];
+      }
       pdf[k] = NormalPdf(u[k]);
     }
   }
@@ -177,7 +167,7 @@ class StampCost final : public ceres::CostFunction {
     ey_.Fill(y_lo_, y_hi_, q[1], s);
     for (size_t i = 0; i < pixels_.size(); ++i) {
       const StampPixel& p = *pixels_[i];
-      // The same quantities as EvaluateModel, from the edge tables.
+      // The same quantities as StampModel::At, from the edge tables.
       const int xl = p.x0 - x_lo_, xr = xl + p.size, yl = p.y0 - y_lo_, yr = yl + p.size;
       const double ax = ex_.Interval(xl, xr), ay = ey_.Interval(yl, yr);
       const double n = q[3 + p.group];
@@ -228,7 +218,8 @@ CentroidEstimate Fail(const std::string& why) {
   return e;
 }
 
-CentroidEstimate MomentEstimate(const Stamp& s, const CentroidOptions& o, CentroidMethod method) {
+CentroidEstimate MomentEstimate(const Stamp& s, const CentroidOptions& o, CentroidMethod method,
+                                 double tolerance_px = 1e-7) {
   const std::array<double, 3> unit{1, 1, 1};
   const bool thesis = method == CentroidMethod::kThesisMoment;
   const auto norm = thesis ? unit : GroupNormalisation(s);
@@ -245,7 +236,7 @@ CentroidEstimate MomentEstimate(const Stamp& s, const CentroidOptions& o, Centro
       if (!next.ok) return Fail("weighted signal not positive");
       const double step = std::hypot(next.x - m.x, next.y - m.y);
       m = next;
-      if (step < 1e-7) break;
+      if (step < tolerance_px) break;
     }
   }
   CentroidEstimate e;
@@ -258,45 +249,209 @@ CentroidEstimate MomentEstimate(const Stamp& s, const CentroidOptions& o, Centro
   return e;
 }
 
-CentroidEstimate FitEstimate(const Stamp& s, const CentroidOptions& o, bool ml) {
-  CentroidOptions start = o;
-  start.method = CentroidMethod::kIwcog;
-  CentroidEstimate init = MomentEstimate(s, start, CentroidMethod::kIwcog);
-  if (!init.ok) init = MomentEstimate(s, start, CentroidMethod::kCog);
-  if (!init.ok) return Fail("fit has no starting point: " + init.message);
-  std::vector<const StampPixel*> use;
-  for (const StampPixel& p : s.pixels) {
-    if (!p.saturated) use.push_back(&p);
-  }
-  const int np = 3 + s.groups;
-  if (static_cast<int>(use.size()) < np + 2) return Fail("too few unsaturated pixels for a fit");
-  std::vector<double> q(np, 0.0);
-  q[0] = std::clamp(init.x_px, s.peak_x - 1.0, s.peak_x + 2.0);
-  q[1] = std::clamp(init.y_px, s.peak_y - 1.0, s.peak_y + 2.0);
-  q[2] = o.psf_sigma_px;
-  // Flux per group: its background-subtracted sum over the model fraction.
-  std::array<double, 3> sum{}, frac{};
-  for (const StampPixel* p : use) {
-    sum[p->group] += p->signal_e - p->background_e;
-    frac[p->group] += EvaluateModel(*p, std::vector<double>{q[0], q[1], q[2], 1, 1, 1}.data()).f;
-  }
-  for (int g = 0; g < s.groups; ++g) q[3 + g] = std::max(frac[g] > 0 ? sum[g] / frac[g] : 0.0, 1.0);
+// The separable model on a stamp, with the shape/flux structure of its
+// gradient exploited: ∇μ_i is non-zero in x, y, σ and the pixel's own group
+// flux only, so the normal matrix needs 10 products per pixel, not 21–36.
+// Parameters q = [x, y, σ, N_0 .. N_{G−1}].
+class StampModel {
+ public:
+  static constexpr int kMaxParams = 6;
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxParams, 1>;
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxParams, kMaxParams>;
 
+  StampModel(const std::vector<const StampPixel*>& pixels, int groups) : pixels_(pixels), np_(3 + groups) {
+    for (const StampPixel* p : pixels_) {
+      x_lo_ = std::min(x_lo_, p->x0), x_hi_ = std::max(x_hi_, p->x0 + p->size);
+      y_lo_ = std::min(y_lo_, p->y0), y_hi_ = std::max(y_hi_, p->y0 + p->size);
+    }
+  }
+  int params() const { return np_; }
+
+  // Pixel i's model value and gradient at the tables last filled.
+  ModelValue At(const StampPixel& p, const double* q) const {
+    const int xl = p.x0 - x_lo_, xr = xl + p.size, yl = p.y0 - y_lo_, yr = yl + p.size;
+    const double ax = ex_.Interval(xl, xr), ay = ey_.Interval(yl, yr), s = q[2], n = q[3 + p.group];
+    ModelValue m;
+    m.f = ax * ay;
+    m.mu = p.background_e + n * m.f;
+    m.dx = -n * ay * (ex_.pdf[xr] - ex_.pdf[xl]) / s;
+    m.dy = -n * ax * (ey_.pdf[yr] - ey_.pdf[yl]) / s;
+    m.ds = -n * (ay * (ex_.u[xr] * ex_.pdf[xr] - ex_.u[xl] * ex_.pdf[xl]) +
+                 ax * (ey_.u[yr] * ey_.pdf[yr] - ey_.u[yl] * ey_.pdf[yl])) / s;
+    return m;
+  }
+  void Fill(const double* q) const {
+    ex_.Fill(x_lo_, x_hi_, q[0], q[2]);
+    ey_.Fill(y_lo_, y_hi_, q[1], q[2]);
+  }
+
+  // Cost, gradient and Gauss–Newton (LSQ) / Fisher (ML) matrix at q.
+  // ML: cost = Σ μ' − d' − d' ln(μ'/d') (half the Poisson deviance of the
+  // shifted data d' = d + σ_r², μ' = μ + σ_r²), gradient Σ (1 − d'/μ') ∇μ,
+  // Fisher Σ ∇μ∇μᵀ/μ'. LSQ: cost = ½ Σ (μ − d)², gradient Σ (μ − d) ∇μ,
+  // matrix Σ ∇μ∇μᵀ (eq. 4.7). Returns false where μ' ≤ 0 (ML).
+  bool Evaluate(const double* q, bool ml, double* cost, Vec* grad, Mat* info) const {
+    if (!(q[2] > 0)) return false;
+    Fill(q);
+    double c = 0;
+    double ss[6] = {0, 0, 0, 0, 0, 0};  // shape block xx xy xs yy ys ss
+    double g3[3] = {0, 0, 0}, gn[3] = {0, 0, 0}, sn[3][3] = {}, nn[3] = {0, 0, 0};
+    for (const StampPixel* pp : pixels_) {
+      const StampPixel& p = *pp;
+      const ModelValue m = At(p, q);
+      double r, w;
+      if (ml) {
+        const double mu = m.mu + p.read_var_e2;
+        if (!(mu > 0)) return false;
+        const double d = std::max(p.signal_e + p.read_var_e2, 0.0);
+        c += mu - d - (d > 0 ? d * std::log(mu / d) : 0.0);
+        w = 1.0 / mu;
+        r = 1.0 - d * w;
+      } else {
+        r = m.mu - p.signal_e;
+        c += 0.5 * r * r;
+        w = 1.0;
+      }
+      const int g = p.group;
+      g3[0] += r * m.dx, g3[1] += r * m.dy, g3[2] += r * m.ds, gn[g] += r * m.f;
+      const double wx = w * m.dx, wy = w * m.dy, ws = w * m.ds, wf = w * m.f;
+      ss[0] += wx * m.dx, ss[1] += wx * m.dy, ss[2] += wx * m.ds;
+      ss[3] += wy * m.dy, ss[4] += wy * m.ds, ss[5] += ws * m.ds;
+      sn[g][0] += wf * m.dx, sn[g][1] += wf * m.dy, sn[g][2] += wf * m.ds, nn[g] += wf * m.f;
+    }
+    *cost = c;
+    if (grad) {
+      grad->resize(np_);
+      for (int j = 0; j < 3; ++j) (*grad)[j] = g3[j];
+      for (int k = 0; k + 3 < np_; ++k) (*grad)[3 + k] = gn[k];
+    }
+    if (info) {
+      Mat& a = *info;
+      a.setZero(np_, np_);
+      a(0, 0) = ss[0], a(0, 1) = a(1, 0) = ss[1], a(0, 2) = a(2, 0) = ss[2];
+      a(1, 1) = ss[3], a(1, 2) = a(2, 1) = ss[4], a(2, 2) = ss[5];
+      for (int k = 0; k + 3 < np_; ++k) {
+        for (int j = 0; j < 3; ++j) a(j, 3 + k) = a(3 + k, j) = sn[k][j];
+        a(3 + k, 3 + k) = nn[k];
+      }
+    }
+    return true;
+  }
+
+  // Covariance of (x, y) at the estimate: ML the inverse Fisher matrix, LSQ
+  // the sandwich A⁻¹ M A⁻¹ with A = Σ ∇μ∇μᵀ, M = Σ ∇μ∇μᵀ (μ + σ_r²).
+  Eigen::Matrix2d Covariance(const double* q, bool ml, double* flux) const {
+    Fill(q);
+    Mat a = Mat::Zero(np_, np_), mm = Mat::Zero(np_, np_);
+    std::array<int, 3> count{};
+    for (const StampPixel* p : pixels_) {
+      const ModelValue m = At(*p, q);
+      Vec g = Vec::Zero(np_);
+      g[0] = m.dx, g[1] = m.dy, g[2] = m.ds, g[3 + p->group] = m.f;
+      const double var = std::max(m.mu + p->read_var_e2, 1e-9);
+      const double s2 = ml ? var : 1.0;
+      a.noalias() += g * g.transpose() / s2;
+      if (!ml) mm.noalias() += g * g.transpose() * var;
+      ++count[p->group];
+    }
+    *flux = 0;
+    for (int k = 0; k + 3 < np_; ++k) *flux += q[3 + k] * count[k] / static_cast<double>(pixels_.size());
+    const Mat ainv = a.inverse();
+    const Mat cov = ml ? ainv : Mat(ainv * mm * ainv);
+    return cov.topLeftCorner<2, 2>();
+  }
+
+  // Starting fluxes: each group's background-subtracted sum over its model fraction.
+  void InitialFluxes(double* q) const {
+    Fill(q);
+    std::array<double, 3> sum{}, frac{};
+    for (int k = 0; k + 3 < np_; ++k) q[3 + k] = 1.0;
+    for (const StampPixel* p : pixels_) {
+      sum[p->group] += p->signal_e - p->background_e;
+      frac[p->group] += At(*p, q).f;
+    }
+    for (int k = 0; k + 3 < np_; ++k) q[3 + k] = std::max(frac[k] > 0 ? sum[k] / frac[k] : 0.0, 1.0);
+  }
+
+ private:
+  const std::vector<const StampPixel*>& pixels_;
+  int np_;
+  int x_lo_ = 1 << 30, x_hi_ = -(1 << 30), y_lo_ = 1 << 30, y_hi_ = -(1 << 30);
+  mutable EdgeTable ex_, ey_;
+};
+
+// Levenberg–Marquardt with Marquardt's diagonal scaling and Nielsen's
+// damping update (the gain ratio ρ of actual to predicted decrease sets λ),
+// bounds by an active set: a parameter on a bound whose gradient points
+// outward is held there for the step. From the IWCoG start a bright star
+// converges in 4–7 steps. It stops when a step moves x, y, σ by < 1e-7 px
+// and the fluxes by < 1e-7 relative, when the cost falls by < 1e-13
+// relative, or when no damped step lowers it: within ≈ 1e-6 px of the
+// optimum, ≥ 1000× below the bound of any star with a useful centroid.
+int SolveLm(const StampModel& model, bool ml, double* q, const double* lo, const double* hi, int max_iterations,
+            bool* ok) {
+  using Vec = StampModel::Vec;
+  using Mat = StampModel::Mat;
+  const int np = model.params();
+  double cost = 0;
+  Vec g, gn;
+  Mat a, an;
+  *ok = model.Evaluate(q, ml, &cost, &g, &a);
+  if (!*ok) return 0;
+  double lambda = 1e-4, nu = 2.0;
+  std::array<double, StampModel::kMaxParams> trial{};
+  int it = 0;
+  while (it < max_iterations) {
+    ++it;
+    Mat m = a;
+    Vec rhs = -g;
+    for (int j = 0; j < np; ++j) {
+      m(j, j) = m(j, j) > 0 ? m(j, j) * (1.0 + lambda) : 1e-12;
+      const bool held = (q[j] <= lo[j] && g[j] > 0) || (q[j] >= hi[j] && g[j] < 0);
+      if (held) {
+        m.row(j).setZero(), m.col(j).setZero();
+        m(j, j) = 1.0, rhs[j] = 0.0;
+      }
+    }
+    const Vec step = m.llt().solve(rhs);
+    Vec d(np);
+    double moved = 0;
+    for (int j = 0; j < np; ++j) {
+      trial[j] = std::clamp(q[j] + (std::isfinite(step[j]) ? step[j] : 0.0), lo[j], hi[j]);
+      d[j] = trial[j] - q[j];
+      moved = std::max(moved, std::fabs(d[j]) / (j < 3 ? 1.0 : std::max(std::fabs(q[j]), 1.0)));
+    }
+    const double predicted = -(g.dot(d) + 0.5 * d.dot(a * d));
+    double cn = 0;
+    const bool valid = model.Evaluate(trial.data(), ml, &cn, &gn, &an);
+    if (valid && cn <= cost) {
+      const double rho = predicted > 0 ? (cost - cn) / predicted : 1.0;
+      const bool small = moved < 1e-7 || cost - cn <= 1e-13 * std::max(cost, 1.0);
+      std::copy(trial.begin(), trial.begin() + np, q);
+      cost = cn, g = gn, a = an;
+      lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+      lambda = std::max(lambda, 1e-15);
+      nu = 2.0;
+      if (small) break;
+    } else {
+      if (moved < 1e-12) break;  // no damped step lowers the cost: at the minimum
+      lambda *= nu, nu *= 2.0;
+      if (lambda > 1e12) break;
+    }
+  }
+  return it;
+}
+
+CentroidEstimate CeresSolve(const std::vector<const StampPixel*>& use, const Stamp& s, const CentroidOptions& o,
+                            bool ml, std::vector<double>& q, const double* lo, const double* hi, int* iterations) {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   po.disable_all_safety_checks = true;  // one block, built here
   ceres::Problem problem(po);
   problem.AddResidualBlock(new StampCost(use, s.groups, ml), nullptr, q.data());
-  const double lo_x = s.peak_x - s.half_px, hi_x = s.peak_x + s.half_px + 1.0;
-  const double lo_y = s.peak_y - s.half_px, hi_y = s.peak_y + s.half_px + 1.0;
-  problem.SetParameterLowerBound(q.data(), 0, lo_x);
-  problem.SetParameterUpperBound(q.data(), 0, hi_x);
-  problem.SetParameterLowerBound(q.data(), 1, lo_y);
-  problem.SetParameterUpperBound(q.data(), 1, hi_y);
-  problem.SetParameterLowerBound(q.data(), 2, 0.25);
-  problem.SetParameterUpperBound(q.data(), 2, 2.0 * s.half_px + 2.0);
-  if (ml) {
-    for (int g = 0; g < s.groups; ++g) problem.SetParameterLowerBound(q.data(), 3 + g, 0.0);
+  for (int j = 0; j < static_cast<int>(q.size()); ++j) {
+    if (std::isfinite(lo[j])) problem.SetParameterLowerBound(q.data(), j, lo[j]);
+    if (std::isfinite(hi[j])) problem.SetParameterUpperBound(q.data(), j, hi[j]);
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 3 + groups unknowns: the fastest exact solver
@@ -308,34 +463,55 @@ CentroidEstimate FitEstimate(const Stamp& s, const CentroidOptions& o, bool ml) 
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  *iterations = static_cast<int>(summary.iterations.size());
   if (!summary.IsSolutionUsable()) return Fail("fit did not converge: " + summary.message);
+  CentroidEstimate ok;
+  ok.ok = true;
+  return ok;
+}
 
-  // Covariance: sandwich A⁻¹ M A⁻¹ with A = Σ ∇μ∇μᵀ/s², M = Σ ∇μ∇μᵀ var/s⁴,
-  // var = μ + σ_r² (model). For ML s² = var and it is the inverse Fisher matrix.
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(np, np), mm = Eigen::MatrixXd::Zero(np, np);
-  double flux = 0;
-  std::array<int, 3> count{};
-  for (const StampPixel* p : use) ++count[p->group];
-  for (const StampPixel* p : use) {
-    const ModelValue m = EvaluateModel(*p, q.data());
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(np);
-    g[0] = m.dx, g[1] = m.dy, g[2] = m.ds, g[3 + p->group] = m.f;
-    const double var = std::max(m.mu + p->read_var_e2, 1e-9);
-    const double s2 = ml ? var : 1.0;
-    a += g * g.transpose() / s2;
-    mm += g * g.transpose() * (var / (s2 * s2));
+CentroidEstimate FitEstimate(const Stamp& s, const CentroidOptions& o, bool ml) {
+  CentroidOptions start = o;
+  start.method = CentroidMethod::kIwcog;
+  // A start within 0.01 px is as good as a converged IWCoG: LM takes it from there.
+  CentroidEstimate init = MomentEstimate(s, start, CentroidMethod::kIwcog, 1e-2);
+  if (!init.ok) init = MomentEstimate(s, start, CentroidMethod::kCog);
+  if (!init.ok) return Fail("fit has no starting point: " + init.message);
+  thread_local std::vector<const StampPixel*> use;
+  use.clear();
+  for (const StampPixel& p : s.pixels) {
+    if (!p.saturated) use.push_back(&p);
   }
-  for (int g = 0; g < s.groups; ++g) flux += q[3 + g] * count[g] / static_cast<double>(use.size());
-  const Eigen::MatrixXd ainv = a.inverse();
-  const Eigen::MatrixXd cov = ml ? ainv : Eigen::MatrixXd(ainv * mm * ainv);
+  const int np = 3 + s.groups;
+  if (static_cast<int>(use.size()) < np + 2) return Fail("too few unsaturated pixels for a fit");
+  const StampModel model(use, s.groups);
+  std::vector<double> q(np, 0.0);
+  q[0] = std::clamp(init.x_px, s.peak_x - 1.0, s.peak_x + 2.0);
+  q[1] = std::clamp(init.y_px, s.peak_y - 1.0, s.peak_y + 2.0);
+  q[2] = o.psf_sigma_px;
+  model.InitialFluxes(q.data());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<double, StampModel::kMaxParams> lo, hi;
+  lo.fill(ml ? 0.0 : -kInf), hi.fill(kInf);
+  lo[0] = s.peak_x - s.half_px, hi[0] = s.peak_x + s.half_px + 1.0;
+  lo[1] = s.peak_y - s.half_px, hi[1] = s.peak_y + s.half_px + 1.0;
+  lo[2] = 0.25, hi[2] = 2.0 * s.half_px + 2.0;
+  int iterations = 0;
+  if (o.solver == FitSolver::kCeres) {
+    const CentroidEstimate r = CeresSolve(use, s, o, ml, q, lo.data(), hi.data(), &iterations);
+    if (!r.ok) return r;
+  } else {
+    bool ok = false;
+    iterations = SolveLm(model, ml, q.data(), lo.data(), hi.data(), o.max_iterations, &ok);
+    if (!ok) return Fail("fit did not converge: model not positive at the start");
+  }
   CentroidEstimate e;
   e.ok = true;
   e.x_px = q[0];
   e.y_px = q[1];
   e.sigma_px = q[2];
-  e.flux_e = flux;
-  e.cov_px2 = cov.topLeftCorner<2, 2>();
-  e.iterations = static_cast<int>(summary.iterations.size());
+  e.cov_px2 = model.Covariance(q.data(), ml, &e.flux_e);
+  e.iterations = iterations;
   if (!e.cov_px2.allFinite()) e.cov_px2.setConstant(std::numeric_limits<double>::quiet_NaN());
   return e;
 }
@@ -370,8 +546,9 @@ Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const S
   if (mono) bg[0] = bg[2] = bg[1];
 
   // A hot pixel or cosmic-ray hit (far above its noise, more than 4× the
-  // excess of each of its 8 neighbours: no PSF wider than a pixel does that)
-  // is left out of the stamp (calib/detection.h).
+  // excess of each of its 8 neighbours and 6× that of its same-colour pixels
+  // 2 px away: no PSF wider than a pixel does that) is left out of the stamp
+  // (the test of calib/detection.h).
   auto excess = [&](int x, int y) {
     return (frame.dn.at(x, y) - black) / gain - bg[static_cast<int>(frame.ChannelOf(x, y))];
   };
@@ -386,7 +563,15 @@ Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const S
         if (dx || dy) brightest = std::max(brightest, excess(x + dx, y + dy));
       }
     }
-    return v > 4.0 * brightest;
+    if (v <= 4.0 * brightest) return false;
+    // And 6× its same-colour pixels 2 px away: the peak of a very red or
+    // blue star stands far above its differently coloured neighbours.
+    double same = 0;
+    if (x >= 2) same = std::max(same, excess(x - 2, y));
+    if (y >= 2) same = std::max(same, excess(x, y - 2));
+    if (x + 2 < frame.width()) same = std::max(same, excess(x + 2, y));
+    if (y + 2 < frame.height()) same = std::max(same, excess(x, y + 2));
+    return v > 6.0 * same;
   };
   Stamp s;
   s.mode = options.mode;

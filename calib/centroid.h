@@ -21,9 +21,11 @@
 //                  differences), unweighted as eq. 4.7;
 //   kGaussMl       Poisson maximum likelihood of the same model, read noise
 //                  as the shifted-Poisson d + σ_r² ~ Poisson(μ + σ_r²).
-// The two fits are solved with Ceres (Levenberg–Marquardt) on analytic
-// Jacobians; the ML fit minimises the signed Poisson deviance residuals,
-// whose sum of squares is 2 × (negative log-likelihood) + const.
+// The two fits are solved by a built-in Levenberg–Marquardt on the analytic
+// gradient and Gauss–Newton / Fisher matrix of the separable model (the ML
+// cost is half the Poisson deviance, the negative log-likelihood + const);
+// FitSolver::kCeres solves the same problem with Ceres on the signed
+// deviance residuals, as a reference.
 //
 // Coordinates: continuous image coordinates on the full sensor grid, the
 // centre of pixel (i, j) at (i + 0.5, j + 0.5) (docs/conventions.md).
@@ -91,10 +93,16 @@ struct StampOptions {
 // ring outside it. Throws InputError if the frame's gain or size is invalid.
 Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const StampOptions& options);
 
+// How the two fits are solved: the built-in Levenberg–Marquardt on the
+// analytic gradient and Fisher matrix (default, ≈ 10 µs a star), or Ceres
+// (the reference: the same model and optimum, ≈ 10× slower).
+enum class FitSolver { kNative, kCeres };
+
 struct CentroidOptions {
   CentroidMethod method = CentroidMethod::kGaussMl;
   double psf_sigma_px = 1.2;  // first guess of the PSF width (IWCoG weight width)
   int max_iterations = 50;
+  FitSolver solver = FitSolver::kNative;
 };
 
 struct CentroidEstimate {

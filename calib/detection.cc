@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <limits>
 #include <numeric>
 
 #include "core/errors.h"
@@ -36,12 +37,18 @@ int ValidateFrame(const detector::Frame& frame) {
                      std::to_string(frame.width()) + "x" + std::to_string(frame.height()), ">= 8x8 pixels");
   }
   const int max_dn = frame.MaxDn();
+  const uint16_t max_u16 = static_cast<uint16_t>(std::min(max_dn, 65535));
   uint16_t lo = 0xffff, hi = 0;
   int saturated = 0;
-  for (uint16_t v : frame.dn.data) {
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-    saturated += v >= max_dn;
+  // Branch-free, so it vectorises: this pass reads the whole frame.
+  const uint16_t* px = frame.dn.data.data();
+  const size_t n = frame.dn.data.size();
+  for (size_t i = 0; i < n; ++i) {
+    lo = std::min(lo, px[i]);
+    hi = std::max(hi, px[i]);
+  }
+  if (hi >= max_u16) {
+    for (size_t i = 0; i < n; ++i) saturated += px[i] >= max_u16 ? 1 : 0;
   }
   if (hi > max_dn) {
     throw InputError("frame", "dn", "pixel values exceed the frame's bit depth (wrong adc_bits?)",
@@ -78,10 +85,53 @@ std::pair<double, double> MedianAndSigma(std::vector<float>& v) {
   return {median, sigma};
 }
 
+// 3 × 3 median filter of an nx × ny mesh (edges: the cells present).
+void MedianFilterMesh(std::vector<float>* mesh, int nx, int ny) {
+  const std::vector<float> in(*mesh);
+  std::array<float, 9> v;
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      int n = 0;
+      for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, ny - 1); ++yy) {
+        for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, nx - 1); ++xx) v[n++] = in[static_cast<size_t>(yy) * nx + xx];
+      }
+      std::nth_element(v.begin(), v.begin() + n / 2, v.begin() + n);
+      (*mesh)[static_cast<size_t>(y) * nx + x] = v[n / 2];
+    }
+  }
+}
+
+// A pixel whose excess over the background, v, is far above its noise and
+// sharper than any PSF: more than 4× the excess of each of its 8 neighbours
+// and more than `same_ratio`× that of each of the 4 same-colour pixels 2 px
+// away ((±2, 0), (0, ±2): the same filter on any Bayer mosaic). The first
+// test alone would take the peak of a very red or blue star for a hot pixel
+// (an R pixel's 8 neighbours are G and B, which see little of it); the
+// second cannot be fooled by colour: a PSF of σ ≥ 0.9 px puts ≥ 20 % of its
+// peak into a pixel 2 px away.
+template <typename Excess>
+bool IsSharpPixel(const Excess& excess, int x, int y, int width, int height, double v, double same_ratio) {
+  double brightest = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx || dy) brightest = std::max(brightest, excess(x + dx, y + dy));
+    }
+  }
+  if (v <= 4.0 * brightest) return false;
+  double same = 0;
+  if (x >= 2) same = std::max(same, excess(x - 2, y));
+  if (y >= 2) same = std::max(same, excess(x, y - 2));
+  if (x + 2 < width) same = std::max(same, excess(x + 2, y));
+  if (y + 2 < height) same = std::max(same, excess(x, y + 2));
+  return v > same_ratio * same;
+}
+
 // See DetectStars step 2b. bin is the 2×2-binned image in e⁻; tile_bg and
-// tile_sigma are per tile of tb bins, binned units.
+// tile_sigma are per tile of tb bins, binned units. Appends each hot pixel
+// (row-major order) with the excess taken out, electrons.
 int RemoveHotPixels(const detector::Frame& frame, int tb, int ntx, const std::vector<float>& tile_bg,
-                    const std::vector<float>& tile_sigma, std::vector<float>* bin) {
+                    const std::vector<float>& tile_sigma, double same_ratio, std::vector<float>* bin,
+                    std::vector<std::pair<int64_t, float>>* hot_list) {
   const int w = frame.width() / 2, h = frame.height() / 2;
   const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
   int hot = 0;
@@ -95,27 +145,85 @@ int RemoveHotPixels(const detector::Frame& frame, int tb, int ntx, const std::ve
       const double thr = black + gain * (bg_px + 5.0 * sigma_px);
       const int thr_dn = thr >= 65535 ? 65535 : static_cast<int>(std::floor(thr));
       const int xa = std::max(1, 2 * tb * tx), xb = std::min(2 * w - 1, 2 * tb * (tx + 1));
+      auto excess = [&](int xx, int yy) { return (frame.dn.at(xx, yy) - black) / gain - bg_px; };
+      const uint16_t thr_u16 = static_cast<uint16_t>(std::min(thr_dn, 65535));
       for (int x = xa; x < xb; ++x) {
+        // Skip 32 pixels at a time while none is above the threshold (a
+        // vectorised max): almost every pixel of a frame is background.
+        if ((x - xa) % 32 == 0 && x + 32 <= xb) {
+          uint16_t m = 0;
+          for (int k = 0; k < 32; ++k) m = std::max(m, row[x + k]);
+          if (m <= thr_u16) {
+            x += 31;
+            continue;
+          }
+        }
         if (row[x] <= thr_dn) continue;
-        const double v = (row[x] - black) / gain - bg_px;
-        double brightest = -1e30;
+        const double v = excess(x, y);
+        if (!IsSharpPixel(excess, x, y, frame.width(), frame.height(), v, same_ratio)) continue;
         std::array<double, 8> nb;
         int k = 0;
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
-            if (!dx && !dy) continue;
-            nb[k] = (frame.dn.at(x + dx, y + dy) - black) / gain - bg_px;
-            brightest = std::max(brightest, nb[k++]);
+            if (dx || dy) nb[k++] = excess(x + dx, y + dy);
           }
         }
-        if (v <= 4.0 * std::max(brightest, 0.0)) continue;
         std::nth_element(nb.begin(), nb.begin() + 4, nb.end());
-        (*bin)[static_cast<size_t>(y / 2) * w + x / 2] -= static_cast<float>(v - nb[4]);
+        const float take = static_cast<float>(v - nb[4]);
+        (*bin)[static_cast<size_t>(y / 2) * w + x / 2] -= take;
+        hot_list->push_back({static_cast<int64_t>(y) * frame.width() + x, take});
         ++hot;
       }
     }
   }
   return hot;
+}
+
+// The saddle between cells a and b of a w × h image: the highest level L
+// such that a path of 8-connected cells, all >= L, joins them (the widest
+// path, by a best-first search from a).
+// The key col of each peak: the highest level at which an 8-connected path
+// joins it to a higher peak (ties: the earlier peak counts as higher);
+// −inf for the highest. Pixels join in descending order under union–find,
+// and when two regions meet, the lower of their top peaks gets the joining
+// pixel's value. O(A log A) for A pixels, however many peaks.
+std::vector<double> KeyCols(const std::vector<double>& img, int w, int h, const std::vector<int>& peaks) {
+  const int n = w * h;
+  std::vector<int> order(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return img[a] > img[b] || (img[a] == img[b] && a < b); });
+  std::vector<int> parent(static_cast<size_t>(n), -1), top(static_cast<size_t>(n), -1), peak_at(static_cast<size_t>(n), -1);
+  for (size_t k = 0; k < peaks.size(); ++k) peak_at[peaks[k]] = static_cast<int>(k);
+  std::vector<double> col(peaks.size(), -std::numeric_limits<double>::infinity());
+  auto find = [&](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  // Peak a ranks above peak b: higher, or as high and earlier in the list.
+  auto above = [&](int a, int b) {
+    const double va = img[peaks[a]], vb = img[peaks[b]];
+    return va > vb || (va == vb && a < b);
+  };
+  for (const int p : order) {
+    parent[p] = p, top[p] = peak_at[p];
+    const int x = p % w, y = p / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= w || ny >= h || parent[ny * w + nx] < 0) continue;
+        const int ra = find(p), rb = find(ny * w + nx);
+        if (ra == rb) continue;
+        int ta = top[ra], tb = top[rb];
+        if (ta >= 0 && tb >= 0) {
+          if (above(tb, ta)) std::swap(ta, tb);
+          col[tb] = img[p];  // tb meets a higher peak here: its key col
+        }
+        parent[rb] = ra;
+        top[ra] = ta >= 0 ? ta : tb;
+      }
+    }
+  }
+  return col;
 }
 
 struct UnionFind {
@@ -183,6 +291,16 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
       tile_sigma[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(std::max(sigma, 1e-3));
     }
   }
+  // The tile estimates from ≈ 256 samples scatter by 8 % (median) and 4.4 %
+  // (σ) of σ, which at a 5.5σ threshold on the smoothed image (σ_s =
+  // 0.375 σ) raises the false-alarm rate several-fold (default scenario,
+  // no stars: 2.1 → 0.9 per 5 MP frame); a 3 × 3 median filter of the tile
+  // mesh (SExtractor's BACK_FILTERSIZE = 3) cuts the scatter by ≈ 2.5, keeps
+  // gradients and rejects a tile biased by a bright star.
+  if (o.mesh_filter) {
+    MedianFilterMesh(&tile_bg, ntx, nty);
+    MedianFilterMesh(&tile_sigma, ntx, nty);
+  }
   {
     std::vector<float> b(tile_bg), s(tile_sigma);
     result.background_e = MedianAndSigma(b).first / 4.0;
@@ -193,7 +311,9 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
   // cannot be a star, whose PSF puts at least half the peak into a
   // same-colour diagonal neighbour. Its excess over the neighbours' median is
   // taken out of its bin, so it neither makes a detection nor hides a star.
-  result.hot_px = RemoveHotPixels(frame, tb, ntx, tile_bg, tile_sigma, &bin);
+  thread_local std::vector<std::pair<int64_t, float>> hot_list;
+  hot_list.clear();
+  result.hot_px = RemoveHotPixels(frame, tb, ntx, tile_bg, tile_sigma, o.same_colour_ratio, &bin, &hot_list);
   // 3. Background-subtracted, smoothed [1 2 1]⊗[1 2 1]/16.
   // Borders the smoothing does not reach stay zero.
   for (int y = 0; y < h; ++y) tmp[static_cast<size_t>(y) * w] = tmp[static_cast<size_t>(y) * w + w - 1] = 0.0f;
@@ -242,15 +362,14 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
     }
   }
   // 5. Per component: its bounding box, area and binned peak. Inside the box
-  // the full-resolution image, smoothed by the same [1 2 1]⊗[1 2 1]/16 (which
-  // cancels the Bayer modulation exactly: it has a zero at the Nyquist
-  // frequency), is searched for prominent local maxima, one per star: a
-  // maximum beats the earlier pixels of its 3×3 neighbourhood strictly and
-  // the later ones or equal (one per flat saturated top) and rises
-  // prominence_sigma·σ above the median of the ring at radius 3 px. This
-  // splits blended stars down to ≈ 3 px (2.6 σ of the smoothed PSF); the
-  // binned stage keeps control of the false-alarm rate. A component without
-  // a prominent maximum keeps its binned peak.
+  // the full-resolution image, hot pixels taken out as in the bins, is
+  // summed over 2×2 boxes (colour-neutral on any Bayer mosaic) and searched
+  // for prominent local maxima, one per star: a maximum beats the earlier
+  // boxes of its 3×3 neighbourhood strictly and the later ones or equal (one
+  // per flat saturated top) and rises prominence_sigma·σ above the median of
+  // the ring at radius 3 px; then the peak–saddle test below. The binned
+  // stage keeps control of the false-alarm rate. A component without a
+  // prominent maximum keeps its binned peak.
   struct Component {
     int area = 0, bx0 = 1 << 30, by0 = 1 << 30, bx1 = -1, by1 = -1;
     float peak = -1e30f;
@@ -268,49 +387,63 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
     }
   }
   const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
-  const int max_dn = frame.MaxDn();
+  const int max_dn = frame.MaxDn(), width = frame.width();
+  // The excess taken out of a hot pixel (0 for any other pixel).
+  auto hot_take = [&](int x, int y) -> double {
+    const int64_t key = static_cast<int64_t>(y) * width + x;
+    const auto it = std::lower_bound(hot_list.begin(), hot_list.end(), std::make_pair(key, -1e30f));
+    return it != hot_list.end() && it->first == key ? it->second : 0.0;
+  };
   struct Candidate {
     double xl, yl, snr;
     int area;
-    double bg_px;
+    double bg_px, sigma_px;
   };
   std::vector<Candidate> candidates;
-  std::vector<double> region, rtmp, rs;
+  std::vector<double> region, box;
+  std::vector<int> peak_scratch;
   for (const Component& c : comps) {
     if (c.area < o.min_area_px || c.bx1 < 0) continue;
     const size_t t = static_cast<size_t>(c.py / tb) * ntx + c.px / tb;
-    const double bg_px = 0.25 * tile_bg[t], sigma_s = 0.5 * tile_sigma[t] * kSmoothNoise;
+    const double bg_px = 0.25 * tile_bg[t];
     const double snr = c.peak / (tile_sigma[t] * kSmoothNoise);
     const int x0 = std::max(2 * c.bx0 - 4, 0), x1 = std::min(2 * c.bx1 + 5, frame.width() - 1);
     const int y0 = std::max(2 * c.by0 - 4, 0), y1 = std::min(2 * c.by1 + 5, frame.height() - 1);
     const int rw = x1 - x0 + 1, rh = y1 - y0 + 1;
     region.assign(static_cast<size_t>(rw) * rh, 0.0);
-    rtmp.assign(region.size(), 0.0);
-    rs.assign(region.size(), 0.0);
     for (int y = 0; y < rh; ++y) {
       for (int x = 0; x < rw; ++x) region[y * rw + x] = (frame.dn.at(x0 + x, y0 + y) - black) / gain - bg_px;
+      // This row's hot pixels, as taken out of the bins.
+      const int64_t row0 = static_cast<int64_t>(y0 + y) * width;
+      auto it = std::lower_bound(hot_list.begin(), hot_list.end(), std::make_pair(row0 + x0, -1e30f));
+      for (; it != hot_list.end() && it->first <= row0 + x1; ++it) region[y * rw + (it->first - row0 - x0)] -= it->second;
     }
-    for (int y = 0; y < rh; ++y) {
-      for (int x = 1; x + 1 < rw; ++x) {
-        rtmp[y * rw + x] = 0.25 * region[y * rw + x - 1] + 0.5 * region[y * rw + x] + 0.25 * region[y * rw + x + 1];
+    // 2×2 box sums at full resolution: box (x, y) covers pixels x..x+1,
+    // y..y+1 and is centred on the pixel corner (x0 + x + 1, y0 + y + 1).
+    const int bw = rw - 1, bh = rh - 1;
+    box.assign(static_cast<size_t>(bw) * bh, 0.0);
+    double box_max = 1e-30;
+    for (int y = 0; y < bh; ++y) {
+      for (int x = 0; x < bw; ++x) {
+        const double v = region[y * rw + x] + region[y * rw + x + 1] + region[(y + 1) * rw + x] + region[(y + 1) * rw + x + 1];
+        box[y * bw + x] = v;
+        box_max = std::max(box_max, v);
       }
     }
-    for (int y = 1; y + 1 < rh; ++y) {
-      for (int x = 0; x < rw; ++x) {
-        rs[y * rw + x] = 0.25 * rtmp[(y - 1) * rw + x] + 0.5 * rtmp[y * rw + x] + 0.25 * rtmp[(y + 1) * rw + x];
-      }
-    }
+    const double sigma_box = tile_sigma[t];  // σ of a sum of 4 pixels, as a bin
     const size_t before = candidates.size();
+    std::vector<int>& peaks = peak_scratch;
+    peaks.clear();
     std::array<double, 24> ring;
-    for (int y = 4; y + 4 < rh; ++y) {
-      for (int x = 4; x + 4 < rw; ++x) {
-        const double v = rs[y * rw + x];
-        if (v <= o.prominence_sigma * sigma_s) continue;
+    for (int y = 3; y + 3 < bh; ++y) {
+      for (int x = 3; x + 3 < bw; ++x) {
+        const double v = box[y * bw + x];
+        if (v <= o.prominence_sigma * sigma_box) continue;
         bool is_max = true;
         for (int dy = -1; dy <= 1 && is_max; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
             if (!dx && !dy) continue;
-            const double u = rs[(y + dy) * rw + x + dx];
+            const double u = box[(y + dy) * bw + x + dx];
             if ((dy < 0 || (dy == 0 && dx < 0)) ? u >= v : u > v) {
               is_max = false;
               break;
@@ -321,48 +454,48 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
         int nr = 0;
         for (int dy = -3; dy <= 3; ++dy) {
           for (int dx = -3; dx <= 3; ++dx) {
-            if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[nr++] = rs[(y + dy) * rw + x + dx];
+            if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[nr++] = box[(y + dy) * bw + x + dx];
           }
         }
         std::nth_element(ring.begin(), ring.begin() + 12, ring.end());
-        if (v - ring[12] <= o.prominence_sigma * sigma_s) continue;
-        double sx = 0, sy = 0, sw = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const double u = std::max(rs[(y + dy) * rw + x + dx], 0.0);
-            sx += u * (x0 + x + dx + 0.5), sy += u * (y0 + y + dy + 0.5), sw += u;
-          }
-        }
-        // SNR: the binned peak's, scaled by this maximum's height (4 pixels per bin).
-        candidates.push_back({sx / sw, sy / sw, snr * 4.0 * v / std::max(static_cast<double>(c.peak), 1e-30), c.area, bg_px});
+        if (v - ring[12] <= o.prominence_sigma * sigma_box) continue;
+        peaks.push_back(y * bw + x);
       }
     }
-    // Saddle test: two maxima joined by a straight path that never drops
-    // below 80 % of the lower one are one star (a flat, clipped or
-    // structured top), not two; the lower is dropped.
-    for (size_t a = before; a < candidates.size(); ++a) {
-      for (size_t b = a + 1; b < candidates.size(); ++b) {
-        auto at = [&](double xs, double ys) {
-          const int ix = std::clamp(static_cast<int>(std::floor(xs)) - x0, 0, rw - 1);
-          const int iy = std::clamp(static_cast<int>(std::floor(ys)) - y0, 0, rh - 1);
-          return rs[static_cast<size_t>(iy) * rw + ix];
-        };
-        const double va = at(candidates[a].xl, candidates[a].yl), vb = at(candidates[b].xl, candidates[b].yl);
-        double low = std::min(va, vb);
-        const int steps = static_cast<int>(std::ceil(std::hypot(candidates[b].xl - candidates[a].xl, candidates[b].yl - candidates[a].yl))) * 2;
-        double path_min = low;
-        for (int step = 1; step < steps; ++step) {
-          const double f = static_cast<double>(step) / steps;
-          path_min = std::min(path_min, at(candidates[a].xl + f * (candidates[b].xl - candidates[a].xl),
-                                           candidates[a].yl + f * (candidates[b].yl - candidates[a].yl)));
-        }
-        if (path_min >= 0.8 * low) {
-          const size_t drop = va >= vb ? b : a;
-          candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(drop));
-          a = before - 1;  // restart the pair scan
-          break;
+    // Peak–saddle test (the criterion of SExtractor's multi-threshold
+    // deblending) on the box image: two maxima are two stars only if the
+    // lower rises above the saddle (the highest level at which a path joins
+    // them) by more than saddle_sigma·σ of a box sum and by more than
+    // saddle_fraction of its height; otherwise they are one star (noise on a
+    // flat, clipped or structured top) and the lower is dropped. The box
+    // image is colour-neutral (every 2×2 box holds one R, two G and one B
+    // pixel) and widens the PSF little (variance 0.25 px², against 0.5 px²
+    // for [1 2 1]⊗[1 2 1]): two stars 3.5 px apart dip by 25 % between them
+    // there, by 4 % in the smoothed image.
+    // The lower peak of a pair is the one tested, and its highest saddle
+    // with any higher peak is its key col (minimax paths are ultrametric),
+    // so one pass over the key cols decides every pair, in O(A log A).
+    if (peaks.size() > 1) {
+      const std::vector<double> col = KeyCols(box, bw, bh, peaks);
+      size_t kept = 0;
+      for (size_t q = 0; q < peaks.size(); ++q) {
+        const double low = box[peaks[q]], dip = low - col[q];
+        if (dip <= o.saddle_sigma * sigma_box || dip <= o.saddle_fraction * low) continue;
+        peaks[kept++] = peaks[q];
+      }
+      peaks.resize(kept);
+    }
+    for (const int pk : peaks) {
+      const int x = pk % bw, y = pk / bw;
+      double sx = 0, sy = 0, sw = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const double u = std::max(box[(y + dy) * bw + x + dx], 0.0);
+          sx += u * (x0 + x + dx + 1.0), sy += u * (y0 + y + dy + 1.0), sw += u;
         }
       }
+      // SNR: the binned peak's, scaled by this maximum's height.
+      candidates.push_back({sx / sw, sy / sw, snr * box[pk] / box_max, c.area, bg_px, 0.5 * tile_sigma[t]});
     }
     if (candidates.size() == before) {
       // Binned 3×3 moment about the binned peak.
@@ -374,10 +507,10 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
         }
       }
       candidates.push_back({sw > 0 ? 2.0 * sx / sw : 2.0 * (c.px + 0.5), sw > 0 ? 2.0 * sy / sw : 2.0 * (c.py + 0.5),
-                            snr, c.area, bg_px});
+                            snr, c.area, bg_px, 0.5 * tile_sigma[t]});
     }
   }
-  // 6. Sharpness (hot pixels, cosmic rays) and saturation.
+  // 6. Sharpness (clusters of hot pixels the per-pixel test leaves) and saturation.
   std::vector<Detection> found;
   for (const Candidate& cand : candidates) {
     Detection d;
@@ -387,12 +520,14 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
     d.y_px = frame.meta.origin_y_px + cand.yl;
     d.snr = cand.snr;
     d.area_px = cand.area;
+    // Excess over the background with the hot pixels taken out.
+    auto excess = [&](int x, int y) { return (frame.dn.at(x, y) - black) / gain - cand.bg_px - hot_take(x, y); };
     int bx = d.peak_x, by = d.peak_y;
-    int best = -1;
+    double best = -1e30;
     for (int y = std::max(d.peak_y - 2, 0); y <= std::min(d.peak_y + 2, frame.height() - 1); ++y) {
       for (int x = std::max(d.peak_x - 2, 0); x <= std::min(d.peak_x + 2, frame.width() - 1); ++x) {
-        const int v = frame.dn.at(x, y);
-        d.saturated = d.saturated || v >= max_dn;
+        d.saturated = d.saturated || frame.dn.at(x, y) >= max_dn;
+        const double v = excess(x, y);
         if (v > best) best = v, bx = x, by = y;
       }
     }
@@ -400,16 +535,23 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
       double sum3 = 0;
       for (int y = std::max(by - 1, 0); y <= std::min(by + 1, frame.height() - 1); ++y) {
         for (int x = std::max(bx - 1, 0); x <= std::min(bx + 1, frame.width() - 1); ++x) {
-          sum3 += (frame.dn.at(x, y) - black) / gain - cand.bg_px;
+          sum3 += excess(x, y);
         }
       }
-      const double peak = (best - black) / gain - cand.bg_px;
-      if (sum3 > 0 && peak > o.sharp_fraction * sum3) continue;
-      // A warm pixel (dark-current non-uniformity, uncalibrated) stands
-      // far above the mean of its 8 neighbours; a star's peak pixel holds at
-      // most ≈ 1.7× their mean (σ = 1.15 px), 3.5× for an extreme colour.
-      const double neighbours = (sum3 - peak) / 8.0;
-      if (peak > o.warm_ratio * std::max(neighbours, 0.0)) continue;
+      if (sum3 > 0 && best > o.sharp_fraction * sum3) continue;
+      // A warm pixel or a cluster of them (two adjacent hot pixels pass the
+      // per-pixel test): its 4 same-colour pixels 2 px away hold nothing,
+      // where a PSF of σ >= 0.9 px puts >= same_colour_fraction of its peak
+      // into them together, whatever the star's colour (0.9 at σ = 1.15 px).
+      // Dropped only when their sum falls short of that by 3σ of its noise.
+      if (o.same_colour_fraction > 0 && bx >= 2 && by >= 2 && bx + 2 < frame.width() && by + 2 < frame.height()) {
+        const double same = excess(bx - 2, by) + excess(bx + 2, by) + excess(bx, by - 2) + excess(bx, by + 2);
+        if (same < o.same_colour_fraction * best - 3.0 * 2.0 * cand.sigma_px) continue;
+      }
+      // The legacy 8-neighbour ratio (off by default: a very red or blue
+      // star's peak pixel stands 5–10× above its differently coloured neighbours).
+      const double neighbours = (sum3 - best) / 8.0;
+      if (o.warm_ratio > 0 && best > o.warm_ratio * std::max(neighbours, 0.0)) continue;
     }
     found.push_back(d);
   }

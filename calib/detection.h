@@ -17,15 +17,19 @@
 //
 // The better detector: the mosaic is binned 2×2 (each super-pixel holds one
 // R, two G and one B pixel, so it is colour-neutral), a local background and
-// its noise are estimated per tile (median, 1.4826 × MAD), the background-
-// subtracted image (hot pixels and cosmic-ray hits taken out: a pixel more
-// than 4× brighter than all 8 neighbours cannot be a star) is smoothed by [1 2 1]⊗[1 2 1]/16 (close to the matched
-// filter of a σ ≈ 1.2 px star at this scale), and pixels above k·σ of the
-// smoothed noise are labelled into 8-connected components. Each prominent
-// local maximum in a component is one star (deblending close pairs). A
-// component whose brightest raw pixel carries most of its 3×3 signal is a
-// hot pixel or cosmic ray, not a star (the PSF is wider than a pixel), and
-// is dropped.
+// its noise are estimated per tile (median, 4σ-clipped rms) and median-
+// filtered over 3 × 3 tiles; hot pixels and cosmic-ray hits are taken out
+// (a pixel far above its noise, 4× brighter than all 8 neighbours and 6×
+// brighter than its 4 same-colour pixels 2 px away cannot be a star of any
+// colour); the background-subtracted image is smoothed by [1 2 1]⊗[1 2 1]/16
+// (close to the matched filter of a σ ≈ 1.2 px star at this scale) and pixels
+// above k·σ of the smoothed noise are labelled into 8-connected components.
+// Inside each component the full-resolution 2×2 box sums (colour-neutral,
+// hot pixels taken out) are searched for prominent maxima, and a peak–saddle
+// test (SExtractor-style deblending) keeps each maximum that rises above the
+// saddle to a brighter one by 4σ and 5 %: one star each. A detection whose
+// brightest pixel leaves its same-colour pixels 2 px away dark is a cluster
+// of hot pixels, not a star (the PSF is wider than a pixel), and is dropped.
 #pragma once
 
 #include <string>
@@ -43,15 +47,27 @@ void CheckFrameShape(const detector::Frame& frame);
 struct DetectionOptions {
   double k_sigma = 5.5;     // threshold in units of the smoothed-image noise (docs/centroiding.md)
   int tile_px = 128;        // background tile, full-resolution pixels (even)
+  bool mesh_filter = true;  // 3 × 3 median filter of the tile background and noise mesh
   int min_area_px = 1;      // binned pixels above threshold
-  double prominence_sigma = 4.0;  // a peak's rise above its 2-bin ring, to split blended stars
+  double prominence_sigma = 4.0;  // a box maximum's rise above its 3-px ring (× σ of a box sum)
+  // Peak–saddle deblending: the lower of two maxima is a star of its own if
+  // it rises above the saddle between them by both (docs/centroiding.md).
+  double saddle_sigma = 4.0;      // × σ of a 2×2 box sum
+  double saddle_fraction = 0.05;  // × its own height
   bool reject_sharp = true; // drop single-pixel events (hot pixels, cosmic rays)
   double sharp_fraction = 0.7;
-  double warm_ratio = 5.0;  // peak pixel over its 8 neighbours' mean: a warm pixel, not a star
+  // Hot pixels (valid for PSFs of σ >= 0.9 px; an undersampled PSF needs a
+  // dark frame): a pixel above 5σ, 4× each of its 8 neighbours and this ×
+  // each same-colour pixel 2 px away is taken out; <= 0: off.
+  double same_colour_ratio = 6.0;
+  // A detection whose brightest pixel's 4 same-colour pixels 2 px away hold
+  // less than this fraction of it (by 3σ) is a cluster of hot pixels; <= 0: off.
+  double same_colour_fraction = 0.3;
+  double warm_ratio = 0.0;  // legacy: peak over its 8 neighbours' mean (kills very red stars); <= 0: off
 };
 
 struct Detection {
-  double x_px = 0, y_px = 0;  // rough position (binned 3×3 moment), full-sensor coordinates
+  double x_px = 0, y_px = 0;  // rough position (3×3 moment of the box sums), full-sensor coordinates
   int peak_x = 0, peak_y = 0; // pixel of the frame (window-local) containing that position
   double snr = 0;             // smoothed peak over the smoothed noise
   int area_px = 0;            // binned pixels above threshold

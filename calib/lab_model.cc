@@ -17,10 +17,35 @@ constexpr ParamInfo kInfo[kLabParamCount] = {
     {"D_pl", "m"},     {"OA_x", "px"},     {"OA_y", "px"},  {"K", "1"},
 };
 
+constexpr ParamInfo kExtInfo[kLabExtParamCount] = {{"k1_P", "1"}, {"k2_P", "1"}, {"kappa_pl", "1/m"}};
+
 }  // namespace
+
+const char* LabExtParamName(int index) { return (index >= 0 && index < kLabExtParamCount) ? kExtInfo[index].name : "?"; }
+const char* LabExtParamUnit(int index) { return (index >= 0 && index < kLabExtParamCount) ? kExtInfo[index].unit : "?"; }
 
 const char* LabParamName(int index) { return (index >= 0 && index < kLabParamCount) ? kInfo[index].name : "?"; }
 const char* LabParamUnit(int index) { return (index >= 0 && index < kLabParamCount) ? kInfo[index].unit : "?"; }
+
+LabParams ExampleLabParams() {
+  constexpr double kDeg = M_PI / 180.0;
+  LabParams lp{};
+  lp[kFP] = 1.0;
+  lp[kFS] = 1.0;
+  lp[kSPx] = 0.15;
+  lp[kSPy] = 0.05;
+  lp[kSPz] = 0.02;
+  lp[kPhiS] = 1.8 * kDeg;
+  lp[kThetaS] = -5.5 * kDeg;
+  lp[kPsiS] = 0.7 * kDeg;
+  lp[kPhiPl] = 2.0 * kDeg;
+  lp[kThetaPl] = -3.0 * kDeg;
+  lp[kDPl] = 1.5;
+  lp[kOAx] = 1310.0;
+  lp[kOAy] = 960.0;
+  lp[kK] = 0.02;
+  return lp;
+}
 
 void ValidateLabParams(const LabParams& lp) {
   for (int i = 0; i < kLabParamCount; ++i) {
@@ -58,6 +83,16 @@ bool ForwardImagedSensorPx(const LabParams& lp, const LabModelConstants& c, cons
 bool InverseProjectorPx(const LabParams& lp, const LabModelConstants& c, const Eigen::Vector2d& imaged_px,
                         Eigen::Vector2d* projector_px) {
   return InverseProjectorPx<double>(lp.data(), c, imaged_px.data(), projector_px->data());
+}
+
+bool ForwardImagedSensorPx(const LabParams& lp, const LabExtParams& ext, const LabModelConstants& c,
+                           const Eigen::Vector2d& projector_px, Eigen::Vector2d* imaged_px) {
+  return ForwardImagedSensorPx<double>(lp.data(), c, projector_px.x(), projector_px.y(), imaged_px->data(), ext.data());
+}
+
+bool InverseProjectorPx(const LabParams& lp, const LabExtParams& ext, const LabModelConstants& c,
+                        const Eigen::Vector2d& imaged_px, Eigen::Vector2d* projector_px) {
+  return InverseProjectorPx<double>(lp.data(), c, imaged_px.data(), projector_px->data(), ext.data());
 }
 
 }  // namespace starsim::calib

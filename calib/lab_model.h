@@ -72,6 +72,25 @@ enum LabParam : int {
 
 using LabParams = std::array<double, kLabParamCount>;
 
+// The extended model (beyond the thesis, docs/lab_calibration.md): the
+// projector lens's radial distortion and a spherical bow of the screen.
+//  * k1_P, k2_P: Brown–Conrady radial terms of the projector lens, about the
+//    LCD centre, radii normalised by the projector's true focal length in
+//    pixels F_P f_P,nominal / pitch; the LCD position is the distorted one,
+//    lcd = c + f_px x (1 + k1 r² + k2 r⁴) for the ideal normalised x
+//    (optics/distortion.h kBrownConrady with p1 = p2 = k3 = 0, as the rig's
+//    projector in sim/lab_rig.h).
+//  * kappa_pl = 1 / R: the screen is the sphere of radius R through
+//    (0, 0, D_pl) with normal n there, its centre at (0, 0, D_pl) − R n
+//    (concave towards the projector, sim/lab_rig.h ScreenShape::kMesh with
+//    curvature_radius_m = R); 0 = the plane of eq. 2.5–2.6.
+// A null ext pointer is the thesis model; all three zero gives the same
+// numbers.
+enum LabExtParam : int { kK1P = 0, kK2P, kKappaPl, kLabExtParamCount };
+using LabExtParams = std::array<double, kLabExtParamCount>;
+const char* LabExtParamName(int index);  // "k1_P", "k2_P", "kappa_pl"
+const char* LabExtParamUnit(int index);  // "1", "1", "1/m"
+
 const char* LabParamName(int index);  // "F_P", "F_S", "S_Px", ...
 const char* LabParamUnit(int index);  // "1", "m", "rad", "px"
 
@@ -90,6 +109,11 @@ struct LabModelConstants {
 // Throws std::invalid_argument naming the parameter for a non-finite value,
 // F_P, F_S or D_pl <= 0, or |tilt| >= 90°.
 void ValidateLabParams(const LabParams& lp);
+
+// A thesis-like rig for tests and benchmarks: the sensor 15 cm beside the
+// projector, turned a few degrees to the screen 1.5 m away, tilted 2–3°,
+// F_P = F_S = 1, K = 0.02.
+LabParams ExampleLabParams();
 
 namespace lab_detail {
 
@@ -125,38 +149,114 @@ T SensorFocalPx(const T* lp, const LabModelConstants& c) {
   return lp[kFS] * (c.sensor_focal_nominal_m / c.sensor_pitch_m);
 }
 
+// m = r_ideal / r_distorted for the radial distortion r_d = r (1 + k1 r² + k2 r⁴)
+// at squared distorted radius a: Newton on m (1 + k1 m² a + k2 m⁴ a²) = 1,
+// a fixed iteration count so that it stays differentiable.
+template <typename T>
+T RadialIdealOverDistorted(const T& k1, const T& k2, const T& a) {
+  T m(1.0);
+  for (int iter = 0; iter < 10; ++iter) {
+    const T m2a = m * m * a;
+    const T g = m * (T(1.0) + k1 * m2a + k2 * m2a * m2a) - T(1.0);
+    const T dg = T(1.0) + T(3.0) * k1 * m2a + T(5.0) * k2 * m2a * m2a;
+    m = m - g / dg;
+  }
+  return m;
+}
+
+// Ray parameter t where origin + t dir meets the screen: the plane of
+// eq. 2.5–2.10 (n·X = D_pl n_z), or with kappa = 1/R != 0 the sphere of
+// radius R tangent to that plane at (0, 0, D_pl), by Newton on
+// w(t) − h(ρ²(t)) = 0 from the plane's t (w: height along n above the
+// tangent point, h(q) = −κ q / (1 + √(1 − κ² q)), the sphere's sag).
+template <typename T>
+bool ScreenHitT(const Vec3<T>& origin, const Vec3<T>& dir, const Vec3<T>& n, const T& d_pl, const T& kappa,
+                bool curved, T* t_out) {
+  const Vec3<T> c(T(0.0), T(0.0), d_pl);
+  const T dn = dir.dot(n);
+  if (dn == T(0.0)) return false;
+  T t = (c - origin).dot(n) / dn;  // eq. 2.7–2.10
+  if (curved) {
+    for (int iter = 0; iter < 6; ++iter) {
+      const Vec3<T> rel = origin + t * dir - c;
+      const T w = rel.dot(n);
+      const T q = rel.squaredNorm() - w * w;
+      using std::sqrt;
+      const T root = sqrt(T(1.0) - kappa * kappa * q);
+      const T h = -kappa * q / (T(1.0) + root);
+      const T dh_dq = -kappa / (T(2.0) * root);
+      const T dq_dt = T(2.0) * rel.dot(dir) - T(2.0) * w * dn;
+      t = t - (w - h) / (dn - dh_dq * dq_dt);
+    }
+  }
+  *t_out = t;
+  return t > T(0.0);
+}
+
 }  // namespace lab_detail
+
+// What the forward model computes once per parameter set (the rotation, the
+// screen normal, ...) so that a fit over many points evaluates the
+// trigonometry once (calib/lab_calibration.h).
+template <typename T>
+struct LabGeometry {
+  LabGeometry(const T* lp_in, const LabModelConstants& c_in, const T* ext_in = nullptr)
+      : lp(lp_in), ext(ext_in), c(c_in) {
+    using namespace lab_detail;
+    r_sp = ProjectorFromSensor(lp[kPhiS], lp[kThetaS], lp[kPsiS]).transpose();  // eq. 2.13
+    n = ScreenNormal(lp[kPhiPl], lp[kThetaPl]);                                // eq. 2.6
+    sp = Vec3<T>(lp[kSPx], lp[kSPy], lp[kSPz]);
+    f_p_m = lp[kFP] * c.projector_focal_nominal_m;
+    f_s_px = SensorFocalPx(lp, c);
+    curved = ext != nullptr;  // also at kappa = 0, so that the derivative in kappa exists
+  }
+  const T* lp;
+  const T* ext;
+  const LabModelConstants& c;
+  lab_detail::Mat3<T> r_sp;
+  lab_detail::Vec3<T> n, sp;
+  T f_p_m, f_s_px;
+  bool curved = false;
+};
+
+// Forward model, eq. 2.1–2.20, on a precomputed geometry.
+template <typename T>
+bool ForwardIdealSensorPx(const LabGeometry<T>& g, const T& u_px, const T& v_px, T* ideal_px) {
+  using namespace lab_detail;
+  const LabModelConstants& c = g.c;
+  // eq. 2.1–2.4: with tan ρ_P = r / f_P,nominal and tan ρ'_P = tan ρ_P / F_P
+  // at fixed θ_P, the ray direction is (x, y, F_P f_P,nominal).
+  T x = (u_px - T(0.5 * c.projector_width_px)) * c.projector_pitch_m;
+  T y = (v_px - T(0.5 * c.projector_height_px)) * c.projector_pitch_m;
+  if (g.ext != nullptr) {  // extended model: the LCD position is the distorted one
+    const T m = RadialIdealOverDistorted(g.ext[kK1P], g.ext[kK2P], (x * x + y * y) / (g.f_p_m * g.f_p_m));
+    x = x * m;
+    y = y * m;
+  }
+  const Vec3<T> s_p(x, y, g.f_p_m);
+  // eq. 2.5–2.10 (t = −d / (s′·n) with d = −D_pl cos Φ_pl cos Θ_pl, thesis-errata.md).
+  if (!(s_p.dot(g.n) > T(0.0))) return false;
+  T t;
+  if (!ScreenHitT(Vec3<T>::Zero().eval(), s_p, g.n, g.lp[kDPl], g.curved ? g.ext[kKappaPl] : T(0.0), g.curved, &t)) {
+    return false;
+  }
+  const Vec3<T> int_p = t * s_p;  // eq. 2.9
+  const Vec3<T> int_s = g.r_sp * (int_p - g.sp);  // eq. 2.11–2.13
+  if (!(int_s.z() > T(0.0))) return false;
+  // eq. 2.14–2.20: tan ρ_S = F_S tan ρ'_S at fixed θ_S, r = f_S,nominal tan ρ_S.
+  ideal_px[0] = T(0.5 * c.sensor_width_px) + g.f_s_px * int_s.x() / int_s.z();
+  ideal_px[1] = T(0.5 * c.sensor_height_px) + g.f_s_px * int_s.y() / int_s.z();
+  return true;
+}
 
 // Forward model, eq. 2.1–2.20: the ideal (distortion-free) sensor position,
 // in detector pixels, of projector pixel position (u, v). Returns false when
 // the projector ray misses the screen plane (t <= 0) or the screen point is
-// behind the sensor.
+// behind the sensor. ext: the extended model's LabExtParams (nullptr: the thesis model).
 template <typename T>
 bool ForwardIdealSensorPx(const T* lp, const LabModelConstants& c, const T& u_px, const T& v_px,
-                          T* ideal_px) {
-  using namespace lab_detail;
-  // eq. 2.1–2.4: with tan ρ_P = r / f_P,nominal and tan ρ'_P = tan ρ_P / F_P
-  // at fixed θ_P, the ray direction is (x, y, F_P f_P,nominal).
-  const T x = (u_px - T(0.5 * c.projector_width_px)) * c.projector_pitch_m;
-  const T y = (v_px - T(0.5 * c.projector_height_px)) * c.projector_pitch_m;
-  const Vec3<T> s_p(x, y, lp[kFP] * c.projector_focal_nominal_m);
-  // eq. 2.5–2.10 (t = −d / (s′·n), thesis-errata.md).
-  const Vec3<T> n = ScreenNormal(lp[kPhiPl], lp[kThetaPl]);
-  const T d = -lp[kDPl] * n.z();  // eq. 2.8: −D_pl cos Φ_pl cos Θ_pl
-  const T s_dot_n = s_p.dot(n);
-  if (!(s_dot_n > T(0.0))) return false;
-  const T t = -d / s_dot_n;
-  if (!(t > T(0.0))) return false;
-  const Vec3<T> int_p = t * s_p;  // eq. 2.9
-  // eq. 2.11–2.13.
-  const Vec3<T> sp(lp[kSPx], lp[kSPy], lp[kSPz]);
-  const Vec3<T> int_s = ProjectorFromSensor(lp[kPhiS], lp[kThetaS], lp[kPsiS]).transpose() * (int_p - sp);
-  if (!(int_s.z() > T(0.0))) return false;
-  // eq. 2.14–2.20: tan ρ_S = F_S tan ρ'_S at fixed θ_S, r = f_S,nominal tan ρ_S.
-  const T f_px = SensorFocalPx(lp, c);
-  ideal_px[0] = T(0.5 * c.sensor_width_px) + f_px * int_s.x() / int_s.z();
-  ideal_px[1] = T(0.5 * c.sensor_height_px) + f_px * int_s.y() / int_s.z();
-  return true;
+                          T* ideal_px, const T* ext = nullptr) {
+  return ForwardIdealSensorPx(LabGeometry<T>(lp, c, ext), u_px, v_px, ideal_px);
 }
 
 // Eq. 2.21–2.25: the distortion-corrected position of an imaged point.
@@ -198,9 +298,9 @@ void ImagedFromCorrectedPx(const T* lp, const LabModelConstants& c, const T* cor
 // the exact inverse of eq. 2.21–2.25.
 template <typename T>
 bool ForwardImagedSensorPx(const T* lp, const LabModelConstants& c, const T& u_px, const T& v_px,
-                           T* imaged_px) {
+                           T* imaged_px, const T* ext = nullptr) {
   T ideal[2];
-  if (!ForwardIdealSensorPx(lp, c, u_px, v_px, ideal)) return false;
+  if (!ForwardIdealSensorPx(lp, c, u_px, v_px, ideal, ext)) return false;
   ImagedFromCorrectedPx(lp, c, ideal, imaged_px);
   return true;
 }
@@ -211,7 +311,8 @@ bool ForwardImagedSensorPx(const T* lp, const LabModelConstants& c, const T& u_p
 // eq. 2.21–2.25 as section 2.2.2 says). Returns false when the sensor ray
 // misses the screen or the screen point is behind the projector.
 template <typename T>
-bool InverseProjectorPx(const T* lp, const LabModelConstants& c, const T* imaged_px, T* projector_px) {
+bool InverseProjectorPx(const T* lp, const LabModelConstants& c, const T* imaged_px, T* projector_px,
+                        const T* ext = nullptr) {
   using namespace lab_detail;
   T s[2];
   CorrectedFromImagedPx(lp, c, imaged_px, s);
@@ -222,18 +323,27 @@ bool InverseProjectorPx(const T* lp, const LabModelConstants& c, const T* imaged
                     T(1.0));
   const Mat3<T> r_ps = ProjectorFromSensor(lp[kPhiS], lp[kThetaS], lp[kPsiS]);
   const Vec3<T> sp(lp[kSPx], lp[kSPy], lp[kSPz]);
-  const Vec3<T> n_s = r_ps.transpose() * ScreenNormal(lp[kPhiPl], lp[kThetaPl]);          // eq. 2.27
-  const Vec3<T> p_s = r_ps.transpose() * (Vec3<T>(T(0.0), T(0.0), lp[kDPl]) - sp);        // eq. 2.28 (errata)
-  const T denom = n_s.dot(d_s);
-  if (denom == T(0.0)) return false;
-  const T t = n_s.dot(p_s) / denom;  // eq. 2.7–2.10 in the sensor frame
-  if (!(t > T(0.0))) return false;
-  const Vec3<T> int_p = r_ps * (t * d_s) + sp;
+  // eq. 2.27–2.28 (errata: p_S = R_SP (p_pl − S_P)) and eq. 2.7–2.10: the
+  // plane in the sensor frame is the same intersection as the plane in the
+  // projector frame along the sensor ray S_P + t R_PS d_S, solved there.
+  const Vec3<T> d_p = r_ps * d_s;
+  const Vec3<T> n = ScreenNormal(lp[kPhiPl], lp[kThetaPl]);
+  const bool curved = ext != nullptr;
+  T t;
+  if (!ScreenHitT(sp, d_p, n, lp[kDPl], curved ? ext[kKappaPl] : T(0.0), curved, &t)) return false;
+  const Vec3<T> int_p = sp + t * d_p;
   if (!(int_p.z() > T(0.0))) return false;
   // eq. 2.29 (errata) and eq. 2.3: r = f_P,nominal F_P tan ρ'_P.
   const T scale = lp[kFP] * (c.projector_focal_nominal_m / c.projector_pitch_m);
-  projector_px[0] = T(0.5 * c.projector_width_px) + scale * int_p.x() / int_p.z();
-  projector_px[1] = T(0.5 * c.projector_height_px) + scale * int_p.y() / int_p.z();
+  T xn = int_p.x() / int_p.z(), yn = int_p.y() / int_p.z();
+  if (ext != nullptr) {  // extended model: ideal → distorted LCD position
+    const T r2 = xn * xn + yn * yn;
+    const T g = T(1.0) + ext[kK1P] * r2 + ext[kK2P] * r2 * r2;
+    xn = xn * g;
+    yn = yn * g;
+  }
+  projector_px[0] = T(0.5 * c.projector_width_px) + scale * xn;
+  projector_px[1] = T(0.5 * c.projector_height_px) + scale * yn;
   return true;
 }
 
@@ -250,5 +360,10 @@ bool ForwardImagedSensorPx(const LabParams& lp, const LabModelConstants& c, cons
                            Eigen::Vector2d* imaged_px);
 bool InverseProjectorPx(const LabParams& lp, const LabModelConstants& c, const Eigen::Vector2d& imaged_px,
                         Eigen::Vector2d* projector_px);
+// The extended model (ext as LabExtParams).
+bool ForwardImagedSensorPx(const LabParams& lp, const LabExtParams& ext, const LabModelConstants& c,
+                           const Eigen::Vector2d& projector_px, Eigen::Vector2d* imaged_px);
+bool InverseProjectorPx(const LabParams& lp, const LabExtParams& ext, const LabModelConstants& c,
+                        const Eigen::Vector2d& imaged_px, Eigen::Vector2d* projector_px);
 
 }  // namespace starsim::calib

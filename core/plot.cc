@@ -158,8 +158,9 @@ void DrawMap(const Map& m, double vp_x0, double vp_x1, double vp_y0, double vp_y
   }
   plvpor(vp_x0, vp_x1, vp_y0, vp_y1);
   plwind(m.x_min, m.x_max, -m.y_max, -m.y_min);
-  plimage(z.data(), m.width, m.height, m.x_min, m.x_max, -m.y_max, -m.y_min, vmin, vmax, m.x_min, m.x_max,
-          -m.y_max, -m.y_min);
+  // plimagefr, not plimage: plimage scales the colours to the data's own
+  // range, so two maps on one fixed value range would not compare.
+  plimagefr(z.data(), m.width, m.height, m.x_min, m.x_max, -m.y_max, -m.y_min, vmin, vmax, vmin, vmax, nullptr, nullptr);
   plcol0(1);
   plbox("bcnst", 0, 0, "bcst", 0, 0);  // y labels drawn below in image orientation
   // Label the y axis with image coordinates (growing downwards).
@@ -179,7 +180,7 @@ void DrawMap(const Map& m, double vp_x0, double vp_x1, double vp_y0, double vp_y
   std::vector<PLFLT*> gz = {grad.data(), grad.data()};
   plvpor(bar_x0, bar_x1, vp_y0, vp_y1);
   plwind(0, 1, vmin, vmax);
-  plimage(gz.data(), 2, 64, 0, 1, vmin, vmax, vmin, vmax, 0, 1, vmin, vmax);
+  plimagefr(gz.data(), 2, 64, 0, 1, vmin, vmax, vmin, vmax, vmin, vmax, nullptr, nullptr);
   plcol0(1);
   plbox("bc", 0, 0, "bcmstv", 0, 0);
   plmtex("r", 3.2, 0.5, 0.5, m.value_label.c_str());

@@ -31,6 +31,7 @@ enum class Stream : uint64_t {
   kPixelNoise = 6,     // the detector's per-pixel words (core/batch_random.h)
   kSensorFixedPattern = 16,  // keyed by the sensor serial, not the frame seed
   kScenarioSampling = 32,
+  kCalibrationCard = 33,   // card positions of the simulated detector calibration
 };
 
 // A sequence of draws for one counter prefix (trial, frame, pixel). Each

@@ -172,6 +172,12 @@ FrameMetadata MakeMetadata(const DetectorParams& p, const ExposureRequest& r, do
   m.black_level_dn = black_dn;
   m.temperature_c = t_c;
   m.adc_bits = p.adc_bits;
+  // A full-well pixel reads black + g·FW(1 − nonlinearity) less its offsets
+  // and noise; 5σ below that nothing unsaturated is mistaken for it.
+  const double g = p.SystemGainDnPerE();
+  const double sigma_dn = std::hypot(g * std::hypot(p.read_noise_e, p.column_fpn_e, std::hypot(p.row_noise_e, p.column_noise_e)),
+                                     p.adc_noise_dn);
+  m.saturation_dn = std::min(p.MaxDn(), std::floor(black_dn + g * p.full_well_e * (1 - p.nonlinearity) - 5 * sigma_dn));
   m.bayer = p.bayer;
   m.sensor_width_px = r.sensor_width_px;
   m.sensor_height_px = r.sensor_height_px;

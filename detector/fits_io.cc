@@ -123,6 +123,24 @@ std::string CfitsioMessage(int status) {
 }
 
 // Closes the file on scope exit (errors ignored: used on the failure path).
+// CHECKSUM and DATASUM (FITS 4.0 appendix J), so corruption shows on read.
+// fits_write_chksum would stamp the time into their comments and make the
+// same frame a different file each run; this writes them with fixed
+// comments: CHECKSUM = '0000000000000000' while summing, then the encoded
+// complement, which brings the HDU's sum to −0.
+void WriteChecksum(fitsfile* f, int* status) {
+  unsigned long datasum = 0, hdusum = 0;
+  fits_write_key_str(f, "DATASUM", "0", "data unit checksum (FITS 4.0 appendix J)", status);
+  fits_write_key_str(f, "CHECKSUM", "0000000000000000", "HDU checksum (FITS 4.0 appendix J)", status);
+  fits_set_hdustruc(f, status);  // close out the header (END, blank fill) as the file will hold it
+  fits_get_chksum(f, &datasum, &hdusum, status);
+  fits_modify_key_str(f, "DATASUM", std::to_string(datasum).c_str(), "&", status);
+  fits_get_chksum(f, &datasum, &hdusum, status);
+  char ascii[17] = {};
+  fits_encode_chksum(hdusum, TRUE, ascii);
+  fits_modify_key_str(f, "CHECKSUM", ascii, "&", status);
+}
+
 class FitsHandle {
  public:
   FitsHandle() = default;
@@ -183,7 +201,7 @@ const std::set<std::string, std::less<>>& ReservedKeywords() {
       "BSCALE",   "BLANK",    "END",      "CONTINUE", "XTENSION", "PCOUNT",   "GCOUNT", "BUNIT",
       "ROWORDER", "SOURCE",   "INSTRUME", "FRAMEIDX", "DATE-OBS", "EXPTIME",  "KSYS",   "EGAIN",
       "BLACKLVL", "CCD-TEMP", "ADCBITS",  "BAYERPAT", "XBAYROFF", "YBAYROFF", "XPIXSZ", "YPIXSZ",
-      "XORGSUBF", "YORGSUBF", "SENSWDTH", "SENSHGHT"};
+      "XORGSUBF", "YORGSUBF", "SENSWDTH", "SENSHGHT", "SATURATE", "CHECKSUM", "DATASUM"};
   return kReserved;
 }
 
@@ -299,6 +317,7 @@ void WriteHeader(HeaderWriter& h, const FrameMetadata& m) {
   h.Real("KSYS", m.gain_dn_per_e, "[DN/e-] system gain K (EMVA 1288); EGAIN = 1/K");
   h.Real("EGAIN", 1.0 / m.gain_dn_per_e, "[e-/ADU] electrons per DN");
   h.Real("BLACKLVL", m.black_level_dn, "[DN] black level (offset)");
+  if (m.saturation_dn > 0) h.Real("SATURATE", m.saturation_dn, "[DN] lowest level of a full-well pixel");
   h.Real("CCD-TEMP", m.temperature_c, "[C] sensor temperature");
   h.Int("ADCBITS", m.adc_bits, "[bit] ADC resolution");
   if (m.bayer != BayerPattern::kMono) {
@@ -454,6 +473,7 @@ FrameMetadata ReadMetadata(HeaderReader& h, int width, int height) {
     m.gain_dn_per_e = 1.0 / *e;
   }
   if (auto v = h.Real("BLACKLVL", "finite DN")) m.black_level_dn = *v;
+  if (auto v = h.Real("SATURATE", "finite DN")) m.saturation_dn = *v;
   if (auto v = h.Real("CCD-TEMP", "finite, >= -273.15 C")) {
     if (*v < -273.15) {
       throw InputError(file, "CCD-TEMP", "below absolute zero", FormatValue(*v), ">= -273.15 C");
@@ -548,6 +568,7 @@ void ValidateFrameForFile(const std::string& file, const Frame& frame) {
   require(std::isfinite(m.gain_dn_per_e) && m.gain_dn_per_e > 0, "KSYS", m.gain_dn_per_e,
           "finite, > 0 DN/e-");
   require(std::isfinite(m.black_level_dn), "BLACKLVL", m.black_level_dn, "finite DN");
+  require(std::isfinite(m.saturation_dn) && m.saturation_dn >= 0, "SATURATE", m.saturation_dn, "finite, >= 0 DN");
   require(std::isfinite(m.temperature_c) && m.temperature_c >= -273.15, "CCD-TEMP", m.temperature_c,
           "finite, >= -273.15 C");
   require(m.adc_bits >= 1 && m.adc_bits <= 16, "ADCBITS", m.adc_bits, "1..16");
@@ -579,10 +600,40 @@ void WriteFits(const fs::path& path, const Frame& frame, const std::vector<FitsC
     fits_write_img(handle.get(), TUSHORT, 1, static_cast<LONGLONG>(frame.dn.size()),
                    const_cast<uint16_t*>(frame.dn.data.data()), &status);
     ThrowIfFailed(status, file, "", "cannot write FITS pixels");
+    WriteChecksum(handle.get(), &status);
+    ThrowIfFailed(status, file, "CHECKSUM", "cannot write the checksum");
     status = handle.Close();
     ThrowIfFailed(status, file, "", "cannot finish FITS file");
   });
 }
+
+namespace {
+
+// ROWORDER = 'BOTTOM-UP': FITS row 1 was read out last. Our row 0 is the
+// first read out, so the rows are reversed, and the colour filter of each
+// pixel moves with it: the pattern is renamed so that, at the same window
+// origin, every pixel keeps its colour.
+void FlipToTopDown(Frame* f) {
+  const int w = f->width(), h = f->height();
+  for (int y = 0; y < h / 2; ++y) {
+    std::swap_ranges(f->dn.data.begin() + static_cast<ptrdiff_t>(y) * w, f->dn.data.begin() + static_cast<ptrdiff_t>(y + 1) * w,
+                     f->dn.data.begin() + static_cast<ptrdiff_t>(h - 1 - y) * w);
+  }
+  if (f->meta.bayer == BayerPattern::kMono) return;
+  const int ox = f->meta.origin_x_px, oy = f->meta.origin_y_px;
+  for (BayerPattern p : {BayerPattern::kGRBG, BayerPattern::kRGGB, BayerPattern::kGBRG, BayerPattern::kBGGR}) {
+    bool same = true;
+    for (int y = 0; y < 2; ++y) {
+      for (int x = 0; x < 2; ++x) same = same && ChannelAt(p, x + ox, y + oy) == ChannelAt(f->meta.bayer, x + ox, h - 1 - y + oy);
+    }
+    if (same) {
+      f->meta.bayer = p;
+      return;
+    }
+  }
+}
+
+}  // namespace
 
 Frame ReadFits(const fs::path& path) {
   const std::string file = path.string();
@@ -632,7 +683,17 @@ Frame ReadFits(const fs::path& path) {
     throw InputError(file, "", "pixel values outside the DN range", "", "0..65535");
   }
   ThrowIfFailed(status, file, "", "cannot read FITS pixels (truncated or corrupt file?)");
+  int data_ok = 0, hdu_ok = 0;
+  fits_verify_chksum(handle.get(), &data_ok, &hdu_ok, &status);
+  ThrowIfFailed(status, file, "CHECKSUM", "cannot verify the checksum");
+  if (data_ok < 0 || hdu_ok < 0) {
+    throw InputError(file, data_ok < 0 ? "DATASUM" : "CHECKSUM", "checksum mismatch: the file is corrupt", "",
+                     "a file whose pixels and header match its checksums (re-copy or re-capture it)");
+  }
   frame.meta = ReadMetadata(reader, width, height);
+  const std::string row_order = reader.String("ROWORDER").value_or("TOP-DOWN");
+  if (row_order == "BOTTOM-UP") FlipToTopDown(&frame);
+  else if (row_order != "TOP-DOWN") throw InputError(file, "ROWORDER", "unknown row order", row_order, "TOP-DOWN, BOTTOM-UP");
   return frame;
 }
 

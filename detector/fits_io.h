@@ -16,7 +16,12 @@
 //
 // Header keywords written (and read back by ReadFits):
 //   BUNIT    'adu'                raw digital numbers
-//   ROWORDER 'TOP-DOWN'
+//   ROWORDER 'TOP-DOWN'     (a file that says 'BOTTOM-UP' is read with its
+//                           rows reversed and its CFA pattern renamed to
+//                           match, so it arrives in readout order)
+//   CHECKSUM/DATASUM        written; verified on read when present (a
+//                           mismatch is an InputError: the file is corrupt)
+//   SATURATE [DN]  meta.saturation_dn, the full-well level (when known)
 //   SOURCE   meta.source          ("synthetic" or the capture device)
 //   INSTRUME meta.camera_model    (omitted when empty)
 //   FRAMEIDX meta.frame_index

@@ -32,6 +32,7 @@ struct FrameMetadata {
   double black_level_dn = 0.0;        // offset added before quantisation
   double temperature_c = 20.0;        // sensor temperature
   int adc_bits = 12;
+  double saturation_dn = 0.0;         // lowest DN of a full-well pixel (FITS SATURATE); 0 = unknown
   BayerPattern bayer = BayerPattern::kGRBG;
   double pitch_x_m = 2.2e-6;
   double pitch_y_m = 2.2e-6;
@@ -73,6 +74,11 @@ struct Frame {
   int width() const { return dn.width; }
   int height() const { return dn.height; }
   int MaxDn() const { return (1 << meta.adc_bits) - 1; }
+  // DN at and above which a pixel may be saturated: the full well when the
+  // metadata knows it (it clips below the ADC maximum on most sensors).
+  double SaturationDn() const {
+    return meta.saturation_dn > 0 && meta.saturation_dn < MaxDn() ? meta.saturation_dn : MaxDn();
+  }
   Channel ChannelOf(int x, int y) const {
     return ChannelAt(meta.bayer, meta.origin_x_px + x, meta.origin_y_px + y);
   }

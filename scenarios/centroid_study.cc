@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <tuple>
 
 #include "calib/attitude.h"
 #include "calib/cramer_rao.h"
@@ -347,6 +348,12 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
   if (o.frames < 1 || o.frames > 100000) {
     throw InputError("command line", "--frames", "out of range", std::to_string(o.frames), "[1, 100000]");
   }
+  if (!(o.detection.k_sigma > 0 && o.detection.k_sigma <= 100)) {
+    throw InputError("command line", "--k-sigma", "out of range", FormatValue(o.detection.k_sigma), "(0, 100]");
+  }
+  if (o.detection.min_area_px < 1 || o.detection.min_area_px > 10000) {
+    throw InputError("command line", "--min-area", "out of range", std::to_string(o.detection.min_area_px), "[1, 10000]");
+  }
   EnsureWritableDirectory(o.out_dir);
   const std::filesystem::path dir(o.out_dir);
   const SkyPipeline pipe(scenario);
@@ -363,6 +370,7 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
   }
   const optics::GaussianPsf psf(shape);
   calib::MeasureOptions mo;
+  mo.detection = o.detection;
   mo.stamp.noise.read_noise_e = scenario.detector.read_noise_e;
   mo.stamp.noise.extra_var_e2 = FixedPatternVar(s);
   mo.centroid.psf_sigma_px = shape[1].sigma_x_px;
@@ -371,6 +379,12 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
   std::ostringstream frames_csv;
   frames_csv << "frame,stars_inside,stars_snr_ge_min,found_snr_ge_min,false_detections,detections,hot_px,"
                 "centroid_chi2_per_axis,attitude_stars,attitude_error_arcsec,cross_boresight_arcsec,roll_arcsec,nees\n";
+  // Every missed star of SNR >= snr_min and every false detection, with what
+  // lies around it: the nearest other star and the brightest non-star
+  // (sky + dark map, hot pixels included) mean level within 3 px.
+  std::ostringstream missed_csv, false_csv;
+  missed_csv << "frame,x_px,y_px,snr,nearest_detection_px,nearest_star_px,nearest_star_snr,max_dark_e_within_3px\n";
+  false_csv << "frame,x_px,y_px,snr,nearest_star_px,max_dark_e_within_3px\n";
   const int margin = 5;
   const int w = scenario.camera.width_px, h = scenario.camera.height_px;
   const int x0 = scenario.window.width_px > 0 ? scenario.window.x0_px : 0;
@@ -378,7 +392,20 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
   const int x1 = scenario.window.width_px > 0 ? x0 + scenario.window.width_px : w;
   const int y1 = scenario.window.width_px > 0 ? y0 + scenario.window.height_px : h;
   auto inside = [&](double x, double y) { return x >= x0 + margin && y >= y0 + margin && x <= x1 - margin && y <= y1 - margin; };
+  auto max_dark = [](const sim::SkyFrame& sky, double x, double y) {
+    const Image<float>& all = sky.expected_e;
+    double m = 0;
+    const int ix = static_cast<int>(std::floor(x)) - sky.frame.meta.origin_x_px;
+    const int iy = static_cast<int>(std::floor(y)) - sky.frame.meta.origin_y_px;
+    for (int j = std::max(iy - 3, 0); j <= std::min(iy + 3, all.height - 1); ++j) {
+      for (int i = std::max(ix - 3, 0); i <= std::min(ix + 3, all.width - 1); ++i) {
+        m = std::max(m, static_cast<double>(all.at(i, j) - sky.expected_star_e.at(i, j)));
+      }
+    }
+    return m;
+  };
   long total_eligible = 0, total_found = 0, total_false = 0, total_isolated = 0, total_isolated_found = 0;
+  long total_found_1to1 = 0, total_split = 0;
   double nees_sum = 0, chi2_sum = 0, att_err2 = 0;
   int nees_n = 0, chi2_n = 0;
   for (int f = 0; f < o.frames; ++f) {
@@ -388,6 +415,7 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
     double chi2 = 0;
     int chi2_k = 0;
     std::vector<calib::VectorObservation> obs;
+    std::vector<bool> eligible_star(sky.stars.size(), false);
     for (const sim::StarTruth& t : sky.stars) {
       if (!inside(t.x_px, t.y_px)) continue;
       ++inside_n;
@@ -409,7 +437,25 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
       for (size_t k = 0; k + 1 < edges.size(); ++k) {
         if (b.snr >= edges[k] && b.snr < edges[k + 1]) ++bin_total[k], bin_found[k] += hit != nullptr;
       }
+      if (b.snr >= o.snr_min && !hit) {
+        double nd = 1e9, ns = 1e9;
+        const sim::StarTruth* nearest = nullptr;
+        for (const calib::Detection& d : det.stars) nd = std::min(nd, std::hypot(d.x_px - t.x_px, d.y_px - t.y_px));
+        for (const sim::StarTruth& u : sky.stars) {
+          const double r = std::hypot(u.x_px - t.x_px, u.y_px - t.y_px);
+          if (&u != &t && r < ns) ns = r, nearest = &u;
+        }
+        double nsnr = NAN;
+        if (nearest) {
+          calib::CrbRequest qn = q;
+          qn.x_px = nearest->x_px, qn.y_px = nearest->y_px, qn.star_e = nearest->expected_e;
+          nsnr = calib::CentroidCramerRao(psf, qn).snr;
+        }
+        missed_csv << f << "," << Num(t.x_px) << "," << Num(t.y_px) << "," << Num(b.snr) << "," << Num(nd) << ","
+                   << Num(ns) << "," << Num(nsnr) << "," << Num(max_dark(sky, t.x_px, t.y_px)) << "\n";
+      }
       if (b.snr >= o.snr_min) {
+        eligible_star[static_cast<size_t>(&t - sky.stars.data())] = true;
         ++eligible, found += hit != nullptr;
         bool alone = true;
         for (const sim::StarTruth& u : sky.stars) alone = alone && (&u == &t || std::hypot(u.x_px - t.x_px, u.y_px - t.y_px) >= 4.0);
@@ -447,6 +493,40 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
       bool real = false;
       for (const sim::StarTruth& t : sky.stars) real = real || std::hypot(d.x_px - t.x_px, d.y_px - t.y_px) < 3.0;
       false_det += !real;
+      if (!real) {
+        double ns = 1e9;
+        for (const sim::StarTruth& t : sky.stars) ns = std::min(ns, std::hypot(d.x_px - t.x_px, d.y_px - t.y_px));
+        false_csv << f << "," << Num(d.x_px) << "," << Num(d.y_px) << "," << Num(d.snr) << "," << Num(ns) << ","
+                  << Num(max_dark(sky, d.x_px, d.y_px)) << "\n";
+      }
+    }
+    // One-to-one matching (greedy by distance, within the same 2 px): each
+    // detection credited to one star at most, so an unresolved blend counts
+    // as one star found; and detections in excess of one per star (a star
+    // split in two: each detection's nearest star within 3 px).
+    {
+      std::vector<std::tuple<double, size_t, size_t>> pairs;
+      std::vector<size_t> nearest_count(sky.stars.size(), 0);
+      for (size_t j = 0; j < det.stars.size(); ++j) {
+        const calib::Detection& d = det.stars[j];
+        double best_r = 3.0;
+        size_t best_i = sky.stars.size();
+        for (size_t i = 0; i < sky.stars.size(); ++i) {
+          const sim::StarTruth& t = sky.stars[i];
+          const double r = std::hypot(d.x_px - t.x_px, d.y_px - t.y_px);
+          if (r < 2.0 && inside(t.x_px, t.y_px) && eligible_star[i]) pairs.emplace_back(r, i, j);
+          if (r < best_r) best_r = r, best_i = i;
+        }
+        if (best_i < sky.stars.size() && inside(d.x_px, d.y_px)) ++nearest_count[best_i];
+      }
+      std::sort(pairs.begin(), pairs.end());
+      std::vector<bool> star_used(sky.stars.size(), false), det_used(det.stars.size(), false);
+      for (const auto& [r, i, j] : pairs) {
+        if (star_used[i] || det_used[j]) continue;
+        star_used[i] = det_used[j] = true;
+        ++total_found_1to1;
+      }
+      for (size_t n : nearest_count) total_split += n > 1 ? static_cast<long>(n - 1) : 0;
     }
     const calib::AttitudeSolution a = calib::SolveWahba(obs);
     double err = NAN, cross = NAN, roll = NAN, nees = NAN;
@@ -488,6 +568,11 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
           << Num(100.0 * static_cast<double>(total_found) / static_cast<double>(std::max(total_eligible, 1L))) << " %)\n"
           << "  of them with no other star within 4 px: " << total_isolated << ", found " << total_isolated_found << " ("
           << Num(100.0 * static_cast<double>(total_isolated_found) / static_cast<double>(std::max(total_isolated, 1L))) << " %)\n"
+          << "  matched one-to-one (each detection credited to one star at most): " << total_found_1to1 << " ("
+          << Num(100.0 * static_cast<double>(total_found_1to1) / static_cast<double>(std::max(total_eligible, 1L))) << " %)\n"
+          << "found = a detection within 2 px of the truth (chief ray); false = a detection with no catalog star within 3 px\n"
+          << "split stars (detections beyond one whose nearest star within 3 px is the same): " << total_split << " ("
+          << Num(double(total_split) / o.frames) << " per frame)\n"
           << "false detections: " << total_false << " (" << Num(double(total_false) / o.frames) << " per frame)\n"
           << "psf model: " << scenario.psf.model << " (the bound uses a Gaussian of the scenario's defocus)\n"
           << "centroid chi2 per axis vs CRB (SNR >= 20, matched, unsaturated, no star within 10 px, truth = chief ray): " << Num(chi2_n ? chi2_sum / chi2_n : NAN)
@@ -498,6 +583,8 @@ void RunDetectionStudy(const SkyScenario& scenario, const DetectionStudyOptions&
           << "]; note: every frame has the same attitude and stars, so the frames share the scenario's fixed pattern)\n";
   WriteTextAtomically(dir / "detection_frames.csv", frames_csv.str());
   WriteTextAtomically(dir / "completeness.csv", comp.str());
+  WriteTextAtomically(dir / "missed.csv", missed_csv.str());
+  WriteTextAtomically(dir / "false_detections.csv", false_csv.str());
   WriteTextAtomically(dir / "summary.txt", summary.str());
   std::fputs(summary.str().c_str(), stdout);
 }

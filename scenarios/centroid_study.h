@@ -12,7 +12,8 @@
 // `starsim study detection` renders full frames of the scenario and measures
 // detection completeness against SNR, false detections, centroid error over
 // the bound and the attitude (matched by truth, Wahba SVD) with its NEES:
-//   detection_frames.csv, completeness.csv, completeness.png, summary.txt.
+//   detection_frames.csv, completeness.csv, completeness.png, summary.txt,
+//   missed.csv (every missed star above snr_min), false_detections.csv.
 // Every file is written atomically; randomness is keyed by (seed, config,
 // trial), so the output does not depend on the thread count.
 #pragma once
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "calib/centroid.h"
+#include "calib/detection.h"
 #include "scenarios/scenario.h"
 
 namespace starsim::scenarios {
@@ -40,6 +42,7 @@ struct DetectionStudyOptions {
   std::string out_dir = "study_detection";
   int frames = 100;
   double snr_min = 10.0;  // completeness is counted above this matched-filter SNR
+  calib::DetectionOptions detection;  // the detector under study
 };
 
 using Progress = std::function<void(const std::string& stage, int done, int total)>;

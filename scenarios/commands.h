@@ -23,6 +23,7 @@ Command AddStudyCommand(CLI::App& parent);   // study_command.cc (`starsim study
 Command AddPsfMapCommand(CLI::App& parent);  // psf_map_command.cc (`starsim psf-map`)
 std::vector<Command> AddDetectorCommands(CLI::App& parent);  // detector_commands.cc (`frames`, `ptc`)
 Command AddCalibrateCommand(CLI::App& parent);  // calibrate_command.cc (`calibrate detector`)
+Command AddRunCommand(CLI::App& parent);        // run_command.cc (`run SCENARIO`, any kind)
 
 // Every command, the default (render) first.
 inline std::vector<Command> AddAllCommands(CLI::App& parent) {
@@ -33,6 +34,7 @@ inline std::vector<Command> AddAllCommands(CLI::App& parent) {
   commands.push_back(AddPsfMapCommand(parent));
   for (Command& c : AddDetectorCommands(parent)) commands.push_back(std::move(c));
   commands.push_back(AddCalibrateCommand(parent));
+  commands.push_back(AddRunCommand(parent));
   return commands;
 }
 

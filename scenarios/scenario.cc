@@ -46,13 +46,7 @@ void ParseOutput(Section s, OutputSpec* o) {
 }  // namespace
 
 SkyScenario ParseSkyScenario(const std::string& yaml_text, const std::string& source_name) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(source_name, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
-  }
-  if (!root || root.IsNull()) throw InputError(source_name, "<top>", "empty scenario");
+  const YAML::Node root = LoadScenarioYaml(yaml_text, source_name);
   SkyScenario sc;
   sc.source_name = source_name;
   Section top(root, "", source_name);

@@ -64,6 +64,8 @@ Command AddStudyCommand(CLI::App& parent) {
   detection->add_option("-o,--output", args->detection.out_dir, "Output directory")->capture_default_str();
   detection->add_option("--frames", args->detection.frames, "Frames to render [1, 100000]")->capture_default_str();
   detection->add_option("--snr-min", args->detection.snr_min, "Completeness threshold on the matched-filter SNR")->capture_default_str();
+  detection->add_option("--k-sigma", args->detection.detection.k_sigma, "Detection threshold, sigma of the smoothed noise")->capture_default_str();
+  detection->add_option("--min-area", args->detection.detection.min_area_px, "Smallest component, 2x2 bins above threshold")->capture_default_str();
   detection->add_option("--seed", args->seed, "Override the scenario seed");
   auto run = [args, centroid, detection]() {
     if (centroid->parsed()) {

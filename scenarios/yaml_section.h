@@ -17,6 +17,19 @@
 
 namespace starsim::scenarios {
 
+// Parses scenario text; a syntax error names the source and its line, and an
+// empty document is rejected.
+inline YAML::Node LoadScenarioYaml(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw starsim::InputError(source_name, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
+  }
+  if (!root || root.IsNull()) throw starsim::InputError(source_name, "<top>", "empty scenario");
+  return root;
+}
+
 // Reads one mapping, tracking which keys were used so unknown ones can be
 // rejected with their full path.
 class Section {
@@ -106,6 +119,28 @@ class Section {
       for (const auto& c : choices) ok |= (s == c);
       if (!ok) throw starsim::InputError(file_, Path(key) + "[" + std::to_string(i) + "]", "unknown value", s, "one of " + accepted);
       out.push_back(s);
+    }
+    return out;
+  }
+
+  // A list of any length up to max_count (empty when absent); integer
+  // lists pass integer = true.
+  std::vector<double> NumberSequence(const std::string& key, double min, double max, size_t max_count,
+                                     bool integer = false) {
+    const YAML::Node v = Get(key);
+    if (!v) return {};
+    const std::string accepted = "a list of 1 to " + std::to_string(max_count) + (integer ? " integers" : " numbers") +
+                                 " in " + Range(min, max, false);
+    if (!v.IsSequence() || v.size() == 0 || v.size() > max_count) {
+      throw starsim::InputError(file_, Path(key), "not a list of the right length", v.IsSequence() ? std::to_string(v.size()) + " items" : Scalar(v), accepted);
+    }
+    std::vector<double> out;
+    for (size_t i = 0; i < v.size(); ++i) {
+      double x;
+      const bool ok = v[i].IsScalar() && YAML::convert<double>::decode(v[i], x) && std::isfinite(x) && x >= min &&
+                      x <= max && (!integer || x == std::floor(x));
+      if (!ok) throw starsim::InputError(file_, Path(key) + "[" + std::to_string(i) + "]", "out of range", Scalar(v[i]), accepted);
+      out.push_back(x);
     }
     return out;
   }

@@ -75,7 +75,7 @@ int PairingStep(int n) {
 }
 
 // Per LCD pixel: L = factor · |n·X| / (|n| X_z³) for a screen point X lit by it.
-std::vector<float> RadianceFactors(const LabRig& rig, const Image<float>& values) {
+std::vector<float> RadianceFactors(const LabRig& rig, const Image<float>& values, bool include_black_level) {
   const ProjectorParams& p = rig.params().projector;
   const double f = p.focal_length_m;
   const double pixel_area = p.pitch_m * p.pitch_m;
@@ -98,7 +98,7 @@ std::vector<float> RadianceFactors(const LabRig& rig, const Image<float>& values
         area_ratio = std::fabs(gx.x() * gy.y() - gx.y() * gy.x());
       }
       const double v = values.at(i, j);
-      const double transmission = p.black_level + (1.0 - p.black_level) * std::pow(v, p.gamma);
+      const double transmission = (include_black_level ? p.black_level : 0.0) + (1.0 - p.black_level) * std::pow(v, p.gamma);
       const double vignetting = p.vignetting_cos_power == 0.0 ? 1.0 : std::pow(cos_alpha, p.vignetting_cos_power);
       out[static_cast<size_t>(j) * p.width_px + i] = static_cast<float>(base * transmission * vignetting / area_ratio);
     }
@@ -201,7 +201,7 @@ Image<float> LabRenderer::RenderElectrons(const Image<float>& values, const LabR
     throw InputError("lab render", "exposure_s", "out of range", FormatValue(req.exposure_s), "[0, inf)");
   }
   const int n = req.samples_per_pixel;
-  const std::vector<float> factors = RadianceFactors(rig_, values);
+  const std::vector<float> factors = RadianceFactors(rig_, values, req.include_black_level);
 
   const optics::Camera& cam = rig_.camera();
   const int width = cam.params().width_px, height = cam.params().height_px;
@@ -237,8 +237,13 @@ Image<float> LabRenderer::RenderElectrons(const Image<float>& values, const LabR
   // pixels outside the projected image: margin = 3 × (defocus blur radius
   // a |z − s_f| / s_f + 1.5 × the pixel's footprint p z / v) in projector
   // pixels at the hit, + 2. The factor 3 covers oblique screens.
-  std::vector<uint8_t> lit(static_cast<size_t>(width) * height, 1);
-  if (req.cull_dark_pixels) {
+  std::vector<uint8_t> lit(static_cast<size_t>(width) * height, req.windows.empty() ? 1 : 0);
+  for (const auto& w : req.windows) {
+    for (int y = std::max(0, w[1]); y < std::min(height, w[3]); ++y) {
+      for (int x = std::max(0, w[0]); x < std::min(width, w[2]); ++x) lit[static_cast<size_t>(y) * width + x] = 1;
+    }
+  }
+  if (req.cull_dark_pixels && req.windows.empty()) {
     ParallelFor(height, ResolveThreadCount(req.threads), [&](int64_t row_begin, int64_t row_end) {
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);

@@ -39,6 +39,7 @@
 #include <cstddef>  // core/image.h uses size_t without including it
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "core/image.h"
 #include "detector/detector_model.h"
@@ -53,6 +54,15 @@ struct LabRenderRequest {
   // (their light is exactly 0; the margin covers defocus and the pixel's
   // footprint). Off renders every pixel — the test that culling is exact.
   bool cull_dark_pixels = true;
+  // Render only the pixels inside these windows (x0, y0, x1, y1: columns
+  // [x0, x1) × rows [y0, y1)), all others 0: for frames of a few spots whose
+  // light the caller knows stays inside (scenarios/lab_calibrate.cc). Empty =
+  // every pixel.
+  std::vector<std::array<int, 4>> windows;
+  // Off: the LCD leak (ProjectorParams::black_level) is left out, so the
+  // frame is the spots alone; a frame is linear in the pixel powers, so a
+  // frame of value-0 pixels (the leak alone) plus this one is the full frame.
+  bool include_black_level = true;
   uint64_t seed = 1;
   uint64_t frame = 0;          // part of the sampling key
   int threads = 0;             // 0 = all cores; never changes the output

@@ -1,5 +1,6 @@
 # Calibration tests: each test one line.
 starsim_add_test(lab_model_test SRCS lab_model_test.cc DEPS starsim::calib)
+starsim_add_test(lab_calibration_test SRCS lab_calibration_test.cc DEPS starsim::calib starsim::scenarios)
 starsim_add_test(centroid_crb_test SRCS centroid_crb_test.cc DEPS starsim::calib)
 starsim_add_test(thesis_scurve_test SRCS thesis_scurve_test.cc DEPS starsim::calib)
 starsim_add_test(detection_test SRCS detection_test.cc DEPS starsim::calib)

@@ -221,6 +221,43 @@ TEST(CentroidAccuracy, BayerModesAllWork) {
   }
 }
 
+TEST(CentroidAccuracy, NativeSolverFindsTheCeresOptimum) {
+  // The built-in LM and Ceres minimise the same cost: the same estimate, to
+  // far below any statistical error, for faint to bright stars, every Bayer
+  // mode, both fits.
+  const optics::GaussianPsf psf(testing::DefaultPsfShape());
+  SynthCamera cam;
+  cam.background_e = testing::DefaultBackgroundElectrons();
+  double worst = 0, worst_cov = 0;
+  int stamps = 0;
+  for (double v : {3.0, 5.0, 6.0, 6.5}) {
+    for (uint64_t t = 0; t < 6; ++t) {
+      const SynthStar star{16.0 + 0.17 * t, 15.6 + 0.13 * t, testing::DefaultStarElectrons(v)};
+      const detector::Frame f = testing::MakeFrame(psf, cam, {star}, 31, t);
+      for (BayerMode mode : {BayerMode::kPerChannel, BayerMode::kGreenOnly, BayerMode::kBin2x2}) {
+        StampOptions so;
+        so.mode = mode;
+        const Stamp st = ExtractStamp(f, static_cast<int>(star.x_px), static_cast<int>(star.y_px), so);
+        for (CentroidMethod m : {CentroidMethod::kGaussLsq, CentroidMethod::kGaussMl}) {
+          CentroidOptions co;
+          co.method = m;
+          const CentroidEstimate a = EstimateCentroid(st, co);
+          co.solver = FitSolver::kCeres;
+          const CentroidEstimate b = EstimateCentroid(st, co);
+          ASSERT_TRUE(a.ok && b.ok) << a.message << " / " << b.message;
+          worst = std::max({worst, std::fabs(a.x_px - b.x_px), std::fabs(a.y_px - b.y_px)});
+          worst_cov = std::max(worst_cov, std::fabs(a.cov_px2(0, 0) / b.cov_px2(0, 0) - 1));
+          ++stamps;
+        }
+      }
+    }
+  }
+  std::printf("native vs Ceres over %d fits: worst |dx| %.2e px, worst covariance ratio - 1 %.2e\n", stamps, worst,
+              worst_cov);
+  EXPECT_LT(worst, 1e-5);  // ≪ the bound (≥ 0.005 px here)
+  EXPECT_LT(worst_cov, 1e-3);
+}
+
 TEST(CentroidAccuracy, AnalyticSCurveMatchesFourierSeriesForWideWindows) {
   // A wide window removes truncation: the windowed form tends to the Poisson-summation series.
   for (double sigma : {0.3, 0.4, 0.5}) {

@@ -115,30 +115,52 @@ TEST(HealeyKondepudy, GainMapReachesItsStatisticalFloor) {
   const Image<float> k_hat = fpn.Finish();
   const auto& truth = det.Pattern(kSize, kSize);
   const Image<float> dark_e = det.ExpectedElectrons(Image<float>(kSize, kSize, 0.0f), Request(t, 0));
-  // The floor, per pixel: the temporal error of each slope,
-  //   (σ_e/e)² = ([g²(K I + d + σ_r²) + 1/12]/n₂ + [g²(d + σ_r²) + 1/12]/n_dark) / (g K I)²,
-  // averaged over the n₁ positions (÷ n₁²), plus the window's own PRNU
-  // mean, which K̂ is relative to: σ_K²/N_W with N_W the same-colour pixels
-  // of the W × W window (90 R or B, 180 G for W = 19). Pixels within W/2 of
-  // the edge (truncated windows) are left out.
+  // The floor per pixel (GainFloorVariance: the temporal error of the slopes
+  // over n₁ positions, the dark reference's common error, and the window's
+  // own PRNU mean). Pixels within W/2 of the edge are left out.
+  GainFloorNoise noise{g, p.read_noise_e, p.prnu_fraction, n2, n_dark};
+  detector::FrameMetadata geometry;
+  geometry.bayer = p.bayer;
   double err2 = 0, floor2 = 0;
   int n = 0;
   for (int y = W / 2; y < kSize - W / 2; ++y) {
     for (int x = W / 2; x < kSize - W / 2; ++x) {
       const size_t i = static_cast<size_t>(y) * kSize + x;
-      const double K = truth.prnu_gain.data[i], d = dark_e.data[i], r2 = p.read_noise_e * p.read_noise_e;
-      double temporal = 0;
-      for (const auto& light : card_light) {
-        const double ki = K * light.data[i];
-        const double var_e = (g * g * (ki + d + r2) + 1.0 / 12) / n2 + (g * g * (d + r2) + 1.0 / 12) / n_dark;
-        temporal += var_e / (g * ki) / (g * ki);
-      }
-      const bool green = detector::ChannelAt(p.bayer, x, y) == detector::Channel::kGreen;
-      floor2 += temporal / (n1 * n1) + p.prnu_fraction * p.prnu_fraction / (green ? 180.0 : 90.0);
-      err2 += std::pow(k_hat.data[i] - K, 2);
+      GainFloorSums sums;
+      for (const auto& light : card_light) sums.Add(truth.prnu_gain.data[i], light.data[i], dark_e.data[i], noise);
+      floor2 += GainFloorVariance(sums, dark_e.data[i], SameColourWindowCount(geometry, kSize, kSize, x, y, W), noise);
+      err2 += std::pow(k_hat.data[i] - truth.prnu_gain.data[i], 2);
       ++n;
     }
   }
+  // Section 3.4.1: the scatter of m_i about K̂ is the temporal noise of e_i
+  // (σ̄ of eq. 3.11 against the per-position relative variance), and the
+  // figure's pixels lie on e_i = K̂ ẽ_i.
+  const IlluminationCheck check = fpn.CheckIllumination(k_hat);
+  double predicted_sd = 0;
+  const double c4 = 1 - 1.0 / (4 * (n1 - 1));  // E[sample SD] / σ
+  for (int y = W / 2; y < kSize - W / 2; ++y) {
+    for (int x = W / 2; x < kSize - W / 2; ++x) {
+      const size_t i = static_cast<size_t>(y) * kSize + x;
+      // The scatter of m_i over positions: the flat frames' noise only (the
+      // dark reference's error is common to all), less the share ẽ_i takes.
+      GainFloorSums sums;
+      for (const auto& light : card_light) sums.Add(truth.prnu_gain.data[i], light.data[i], dark_e.data[i], noise);
+      const double nw = SameColourWindowCount(geometry, kSize, kSize, x, y, W);
+      predicted_sd += c4 * std::sqrt(sums.flat_var / n1 * (1 - 1 / nw)) / n;
+    }
+  }
+  EXPECT_NEAR(check.sigma_bar, predicted_sd, 0.03 * predicted_sd);
+  EXPECT_GT(check.median_illumination_change, 0.1);
+  ASSERT_EQ(check.weakest.e_dn.size(), static_cast<size_t>(n1));
+  EXPECT_LT(check.strongest.sigma_m, check.sigma_bar);
+  EXPECT_GT(check.weakest.sigma_m, check.sigma_bar);
+  for (int c = 0; c < n1; ++c) {
+    EXPECT_NEAR(check.strongest.e_dn[c], check.strongest.k_hat * check.strongest.e_tilde_dn[c],
+                3 * check.strongest.sigma_m * check.strongest.e_dn[c] + 0.1);
+  }
+  std::printf("sigma_bar %.5f predicted %.5f; illumination change %.3f\n", check.sigma_bar, predicted_sd,
+              check.median_illumination_change);
   const double rms = std::sqrt(err2 / n), floor = std::sqrt(floor2 / n);
   RecordProperty("rms_khat_minus_k", std::to_string(rms));
   RecordProperty("floor", std::to_string(floor));
@@ -225,6 +247,96 @@ TEST(HealeyKondepudy, RejectsBadOptionsAndTooFewPositions) {
   EXPECT_THROW(FpnEstimator(ref, {18, 3.0}), InputError);
   FpnEstimator fpn(ref);
   EXPECT_THROW(fpn.Finish(), InputError);
+  // Flats that do not match the darks: exposure, Bayer phase, saturation.
+  const detector::FlatIllumination card{2e4, {1, 1, 1}, 0, 0, 0};
+  EXPECT_THROW(fpn.AddConfiguration({detector::ExposeFlat(det, card, 32, 32, Request(0.2, 4))}), InputError);
+  ExposureRequest shifted = Request(0.1, 5);
+  shifted.origin_x_px = 1;
+  EXPECT_THROW(fpn.AddConfiguration({detector::ExposeFlat(det, card, 32, 32, shifted)}), InputError);
+  const detector::FlatIllumination bright{1e6, {1, 1, 1}, 0, 0, 0};
+  try {
+    fpn.AddConfiguration({detector::ExposeFlat(det, bright, 32, 32, Request(0.1, 6))});
+    ADD_FAILURE() << "saturated flat accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("saturated"), std::string::npos) << e.what();
+  }
+}
+
+// A card that never moves: the illumination is the same at every position,
+// so any fixed structure in it would pass for gain (section 3.4.1).
+TEST(HealeyKondepudy, RejectsACardThatDoesNotMove) {
+  DetectorParams p;
+  p.hot_pixel_fraction = 0;
+  const DetectorModel det(p);
+  DarkReferenceBuilder builder;
+  uint64_t frame = 0;
+  for (int k = 0; k < 8; ++k) builder.Add(det.ExposeDark(64, 64, Request(0.1, frame++)));
+  const DarkReference ref = builder.Finish();
+  FpnEstimator still(ref), moving(ref);
+  const detector::FlatIllumination card{p.full_well_e * 0.4 / 0.1, {1, 1, 1}, 0.2, 0.1, 0};
+  for (int i = 0; i < 6; ++i) {
+    still.AddConfiguration({detector::ExposeFlat(det, card, 64, 64, Request(0.1, frame++))});
+    detector::FlatIllumination moved = card;
+    moved.rate_e_per_s *= 1 + 0.1 * i;  // the card is lit differently after each move
+    moving.AddConfiguration({detector::ExposeFlat(det, moved, 64, 64, Request(0.1, frame++))});
+  }
+  try {
+    still.Finish();
+    ADD_FAILURE() << "a card that did not move was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hardly changes"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(moving.Finish());
+}
+
+// The plane-integral box mean against the brute-force same-colour mean, on
+// an odd-sized window with an odd origin, near and away from the edges.
+TEST(SameColourBoxMean, EqualsBruteForce) {
+  const int w = 37, h = 29, W = 7;
+  Image<double> v(w, h);
+  for (int y = 0; y < h; ++y) for (int x = 0; x < w; ++x) v.at(x, y) = std::sin(0.7 * x + 1.3 * y) + 0.01 * x * y;
+  std::vector<uint8_t> mask(static_cast<size_t>(w) * h, 0);
+  for (size_t i = 0; i < mask.size(); i += 11) mask[i] = 1;
+  for (const auto bayer : {detector::BayerPattern::kGRBG, detector::BayerPattern::kMono}) {
+    detector::FrameMetadata g;
+    g.bayer = bayer, g.origin_x_px = 3, g.origin_y_px = 8;
+    const Image<double> fast = SameColourBoxMean(v, g, W, 2);
+    const Image<double> masked = SameColourBoxMean(v, g, W, 2, &mask);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const auto c = detector::ChannelAt(bayer, x + 3, y + 8);
+        double s = 0, sm = 0;
+        int n = 0, nm = 0;
+        for (int q = std::max(0, y - W / 2); q <= std::min(h - 1, y + W / 2); ++q) {
+          for (int p = std::max(0, x - W / 2); p <= std::min(w - 1, x + W / 2); ++p) {
+            if (detector::ChannelAt(bayer, p + 3, q + 8) != c) continue;
+            s += v.at(p, q), ++n;
+            if (!mask[static_cast<size_t>(q) * w + p]) sm += v.at(p, q), ++nm;
+          }
+        }
+        ASSERT_NEAR(fast.at(x, y), s / n, 1e-12) << x << "," << y;
+        ASSERT_NEAR(masked.at(x, y), sm / nm, 1e-12) << x << "," << y;
+        EXPECT_EQ(SameColourWindowCount(g, w, h, x, y, W), n);
+      }
+    }
+  }
+}
+
+TEST(CorrectedFrame, IsTheCorrectionPlusTheBlackLevelInDn) {
+  DetectorParams p;
+  const DetectorModel det(p);
+  DarkReferenceBuilder builder;
+  for (int k = 0; k < 4; ++k) builder.Add(det.ExposeDark(16, 16, Request(0.1, k)));
+  const DarkReference ref = builder.Finish();
+  Image<float> k_hat(16, 16, 1.0f);
+  k_hat.at(3, 5) = 1.25f;
+  const Frame raw = det.ExposeDark(16, 16, Request(0.1, 9));
+  const Frame out = CorrectedFrame(raw, ref, k_hat);
+  const Image<float> c = CorrectFrame(raw, ref, k_hat);
+  for (size_t i = 0; i < c.data.size(); ++i) {
+    EXPECT_EQ(out.dn.data[i], static_cast<uint16_t>(std::nearbyint(c.data[i] + p.black_level_dn))) << i;
+  }
+  EXPECT_EQ(out.meta.exposure_s, raw.meta.exposure_s);
 }
 
 }  // namespace

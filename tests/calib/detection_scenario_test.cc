@@ -78,7 +78,10 @@ TEST(DetectionOnDefaultScenario, CompleteAboveSnr10AndFewFalse) {
               100.0 * isolated_found / std::max(isolated, 1));
   ASSERT_GT(eligible, 50);
   EXPECT_GE(isolated_found, 0.99 * isolated);
-  EXPECT_GE(found, 0.98 * eligible);  // blends closer than 4 px are not split (docs/centroiding.md)
+  // Every star counts, blends too; "found" = a detection within 2 px, so an
+  // unresolved blend (the Trapezium: four catalog stars within 1 px) counts
+  // as found through its one detection (docs/centroiding.md).
+  EXPECT_GE(found, 0.99 * eligible);
   EXPECT_LE(false_det, frames);
 }
 

@@ -17,20 +17,9 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 LabParams ThesisLikeRig() {
-  LabParams lp{};
-  lp[kFP] = 1.013;
+  LabParams lp = ExampleLabParams();
+  lp[kFP] = 1.013;  // off nominal, so the focal-length terms are exercised
   lp[kFS] = 0.994;
-  lp[kSPx] = 0.15;
-  lp[kSPy] = 0.05;
-  lp[kSPz] = 0.02;
-  lp[kPhiS] = 1.8 * kDeg;
-  lp[kThetaS] = -5.5 * kDeg;
-  lp[kPsiS] = 0.7 * kDeg;
-  lp[kPhiPl] = 2.0 * kDeg;
-  lp[kThetaPl] = -3.0 * kDeg;
-  lp[kDPl] = 1.5;
-  lp[kOAx] = 1310.0;
-  lp[kOAy] = 960.0;
   lp[kK] = 0.03;
   return lp;
 }

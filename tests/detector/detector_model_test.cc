@@ -16,6 +16,7 @@
 
 #include "core/errors.h"
 #include "detector/flicker_noise.h"
+#include "detector/frame_sources.h"
 
 namespace starsim::detector {
 namespace {
@@ -335,9 +336,29 @@ TEST(DetectorChain, NonlinearityAndFullWell) {
   const DetectorModel det(p);
   const Frame sat = det.Expose(Image<float>(8, 8, 1e6f), Request(8, 8));
   for (uint16_t v : sat.dn.data) EXPECT_EQ(v, 100 + 950);  // FW (1 − β)
+  // The metadata's saturation level sits just below it (Quiet: no noise).
+  EXPECT_EQ(sat.meta.saturation_dn, 100 + 950);
+  EXPECT_EQ(sat.SaturationDn(), 1050);
   const Stats half = Moments(ToDouble(det.Expose(Image<float>(256, 256, 500.0f), Request(256, 256))));
   // E[n − β n²/FW] = μ − β (μ + μ²)/FW at μ = 500: 500 − 0.05·250500/1000 = 487.475.
   EXPECT_NEAR(half.mean - 100, 500 - 0.05 * (500 + 500.0 * 500) / 1000, 3 * std::sqrt(500.0 / half.n));
+}
+
+TEST(FlatSources, RippleIsAPlaneWaveInSensorPixels) {
+  FlatIllumination f{100.0, {1, 1, 1}, 0.2, -0.1, 0.3, {{0.05, 37.0, 0.4, 1.1}, {0.02, 91.0, 2.0, -0.3}}};
+  ExposureRequest window = Request(64, 48);
+  window.sensor_width_px = 200, window.sensor_height_px = 100, window.origin_x_px = 17, window.origin_y_px = 9;
+  const Image<float> light = FlatLightElectrons(f, BayerPattern::kMono, 2.0, 64, 48, window);
+  for (int y = 0; y < 48; y += 5) {
+    for (int x = 0; x < 64; x += 3) {
+      const double sx = x + 17.5, sy = y + 9.5, u = sx / 200 - 0.5, v = sy / 100 - 0.5;
+      double shape = 1 + 0.2 * u - 0.1 * v + 0.3 * (u * u + v * v);
+      for (const Ripple& w : f.ripples) {
+        shape += w.amplitude * std::cos(2 * M_PI * (sx * std::cos(w.angle_rad) + sy * std::sin(w.angle_rad)) / w.period_px + w.phase_rad);
+      }
+      EXPECT_NEAR(light.at(x, y), 200.0 * shape, 2e-4) << x << "," << y;
+    }
+  }
 }
 
 TEST(DetectorChain, AdcClipsAndQuantisesAtItsBitDepth) {

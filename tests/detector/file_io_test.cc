@@ -57,6 +57,7 @@ Frame TestFrame() {
   m.exposure_s = 0.0375;
   m.gain_dn_per_e = 0.37;
   m.black_level_dn = 168.5;
+  m.saturation_dn = 4087;
   m.temperature_c = -12.25;
   m.adc_bits = 12;
   m.bayer = BayerPattern::kRGGB;
@@ -79,6 +80,7 @@ void ExpectMetadataEq(const FrameMetadata& a, const FrameMetadata& b) {
   EXPECT_EQ(a.exposure_s, b.exposure_s);
   EXPECT_EQ(a.gain_dn_per_e, b.gain_dn_per_e);
   EXPECT_EQ(a.black_level_dn, b.black_level_dn);
+  EXPECT_EQ(a.saturation_dn, b.saturation_dn);
   EXPECT_EQ(a.temperature_c, b.temperature_c);
   EXPECT_EQ(a.adc_bits, b.adc_bits);
   EXPECT_EQ(a.bayer, b.bayer);
@@ -317,8 +319,9 @@ out = []
 def put(key, *values):
     out.append(key + ' ' + ' '.join(str(v) for v in values))
 
-with fits.open(fits_path) as hdul:
+with fits.open(fits_path, checksum=True) as hdul:  # raises on a CHECKSUM/DATASUM mismatch
     hdul.verify('exception')  # standard-conforming header
+    put('checksum_cards', int('CHECKSUM' in hdul[0].header and 'DATASUM' in hdul[0].header))
     h, d = hdul[0].header, hdul[0].data
     put('shape', *d.shape)
     put('dtype', d.dtype)
@@ -382,6 +385,14 @@ ext.header['EGAIN'] = 2.5
 ext.header['EXPTIME'] = 1.5
 ext.header['DATE-OBS'] = '2024-01-02T03:04:05'
 ext.writeto(outdir + '/external.fits', overwrite=True)
+# The same readout stored bottom-up: FITS row 1 is the last row read out.
+up = fits.PrimaryHDU((np.arange(48, dtype=np.int16) * 10).reshape(6, 8)[::-1])
+up.header['ROWORDER'] = 'BOTTOM-UP'
+up.header['BAYERPAT'] = 'RGGB'
+up.header['XBAYROFF'] = 1
+up.header['YBAYROFF'] = 1  # FITS (1,1) is readout row 5, whose CFA row parity is 1 in RGGB of the top-down frame
+up.add_checksum()
+up.writeto(outdir + '/bottomup.fits', overwrite=True)
 fits.PrimaryHDU(np.zeros((4, 5), dtype=np.float32)).writeto(outdir + '/float.fits', overwrite=True)
 fits.PrimaryHDU(np.full((4, 5), -3, dtype=np.int16)).writeto(outdir + '/negative.fits', overwrite=True)
 fits.PrimaryHDU(np.zeros((2, 4, 5), dtype=np.uint16)).writeto(outdir + '/cube.fits', overwrite=True)
@@ -452,6 +463,7 @@ TEST_F(FileIoTest, AstropyReadsOurFilesAndWeReadTheirs) {
   // data[j, i] (FITS pixel (i + 1, j + 1)) is our pixel (i, j).
   EXPECT_EQ(ToLongs(out["shape"]), (std::vector<long>{kHeight, kWidth}));
   EXPECT_EQ(ToLongs(out["naxis1"]), std::vector<long>{kWidth});
+  EXPECT_EQ(ToLongs(out["checksum_cards"]), std::vector<long>{1});  // and astropy verified them
   EXPECT_EQ(out["dtype"], std::vector<std::string>{"uint16"});
   EXPECT_EQ(ToLongs(out["bitpix_bzero"]), (std::vector<long>{16, 32768}));
   const std::vector<long> pixels = ToLongs(out["pixels"]);
@@ -513,6 +525,16 @@ TEST_F(FileIoTest, AstropyReadsOurFilesAndWeReadTheirs) {
     for (int x = 0; x < 8; ++x) {
       EXPECT_EQ(ext.dn.at(x, y), (y * 8 + x) * 10);
       EXPECT_EQ(ext.ChannelOf(x, y), ChannelAt(BayerPattern::kRGGB, x + 1, y));
+    }
+  }
+  // ROWORDER = BOTTOM-UP reads back in readout order with the same colours,
+  // and astropy's CHECKSUM verifies.
+  const Frame up = ReadFits(Path("bottomup.fits"));
+  ASSERT_EQ(up.height(), 6);
+  for (int y = 0; y < 6; ++y) {
+    for (int x = 0; x < 8; ++x) {
+      EXPECT_EQ(up.dn.at(x, y), (y * 8 + x) * 10) << x << "," << y;
+      EXPECT_EQ(up.ChannelOf(x, y), ChannelAt(BayerPattern::kRGGB, x + 1, y)) << x << "," << y;
     }
   }
   EXPECT_DOUBLE_EQ(ext.meta.gain_dn_per_e, 0.4);
@@ -680,6 +702,13 @@ TEST_F(FileIoTest, TruncatedOrCorruptFilesThrowNamingTheFile) {
       {"exr", [](const fs::path& p) { ReadExr(p); }},
       {"png", [](const fs::path& p) { ReadPng16(p); }},
   };
+  // FITS carries CHECKSUM/DATASUM: flipped pixel bytes are caught by name.
+  {
+    const fs::path flipped = Path("pixels_flipped.fits");
+    fs::copy_file(Path("good.fits"), flipped);
+    FlipBytes(flipped, fs::file_size(flipped) - 100, 2);
+    EXPECT_INPUT_ERROR_NAMING(ReadFits(flipped), "checksum mismatch");
+  }
   for (const Case& format : formats) {
     SCOPED_TRACE(format.name);
     const fs::path good = Path("good." + format.name);
@@ -696,12 +725,7 @@ TEST_F(FileIoTest, TruncatedOrCorruptFilesThrowNamingTheFile) {
     bad.push_back(flipped);
     bad.push_back(Path("garbage.bin"));
     bad.push_back(Path("missing." + format.name));
-    for (const fs::path& p : bad) {
-      // FITS keeps no checksum: bytes flipped inside the pixel data are
-      // different pixel values, not an error.
-      if (format.name == "fits" && p == flipped) continue;
-      EXPECT_INPUT_ERROR_NAMING(format.read(p), p.string());
-    }
+    for (const fs::path& p : bad) EXPECT_INPUT_ERROR_NAMING(format.read(p), p.string());
   }
 }
 

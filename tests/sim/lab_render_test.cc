@@ -199,6 +199,42 @@ TEST(LabRender, CullingDarkPixelsChangesNoPixel) {
   EXPECT_GT(dark, static_cast<int64_t>(full.data.size() / 10));  // the test exercises culling
 }
 
+// scenarios/lab_calibrate.cc renders spot frames as the LCD leak once plus
+// the spots alone inside windows: the leak frame + the spots-only frame is
+// the full frame (the same samples, so to float rounding), and a windowed
+// render equals the full one inside its windows and is 0 outside.
+TEST(LabRender, LeakPlusWindowedSpotsIsTheFullFrame) {
+  LabRigParams params = SmallRig(true);
+  params.projector.black_level = 0.01;
+  const LabRig rig(params);
+  const LabRenderer renderer(rig, detector::DetectorParams{});
+  Image<float> values(1024, 768, 0.0f);
+  for (int y = 370; y < 400; ++y) {
+    for (int x = 500; x < 530; ++x) values.at(x, y) = 0.8f;
+  }
+  LabRenderRequest req;
+  req.samples_per_pixel = 4;
+  const auto full = renderer.RenderElectrons(values, req);
+  const auto leak = renderer.RenderElectrons(Image<float>(1024, 768, 0.0f), req);
+  LabRenderRequest spots_req = req;
+  spots_req.include_black_level = false;
+  const auto spots = renderer.RenderElectrons(values, spots_req);
+  double worst = 0, peak = 0;
+  for (size_t i = 0; i < full.data.size(); ++i) {
+    worst = std::max(worst, std::fabs(static_cast<double>(leak.data[i]) + spots.data[i] - full.data[i]));
+    peak = std::max(peak, static_cast<double>(full.data[i]));
+  }
+  EXPECT_LT(worst, 1e-5 * peak);
+  spots_req.windows = {{300, 200, 340, 260}};
+  const auto windowed = renderer.RenderElectrons(values, spots_req);
+  for (int y = 0; y < windowed.height; ++y) {
+    for (int x = 0; x < windowed.width; ++x) {
+      const bool inside = x >= 300 && x < 340 && y >= 200 && y < 260;
+      ASSERT_EQ(windowed.at(x, y), inside ? spots.at(x, y) : 0.0f) << x << ", " << y;
+    }
+  }
+}
+
 TEST(LabRender, RejectsBadRequests) {
   const LabRig rig(SmallRig(false));
   const LabRenderer renderer(rig, detector::DetectorParams{});

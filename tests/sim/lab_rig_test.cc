@@ -12,6 +12,7 @@
 
 #include "calib/lab_model.h"
 #include "core/errors.h"
+#include "optics/distortion.h"
 #include "sim/lab_patterns.h"
 
 namespace starsim::sim {
@@ -112,6 +113,41 @@ TEST(LabRig, CurvedScreenDepartsFromTheModel) {
   const double worst = WorstDifferencePx(r, nullptr);
   std::printf("curved screen (R = 30 m): worst |ray traced - model| = %.3g px\n", worst);
   EXPECT_GT(worst, 0.02);
+}
+
+// The extended model (calib/lab_model.h: projector k1_P, k2_P, screen bow
+// kappa_pl = 1/R) against the ray tracer on a rig with both: agreement to the
+// mesh's faceting (cells 2 m / 512 = 3.9 mm: flat-facet sag l²/8R = 0.24 µm,
+// ≈ 1e-3 px seen from 0.15 m beside the projector), and its inverse.
+TEST(LabRig, ExtendedModelMatchesADistortedProjectorAndACurvedScreen) {
+  LabRigParams r = IdealRig();
+  r.projector.distortion.model = optics::DistortionModel::kBrownConrady;
+  r.projector.distortion.k1 = 0.25;
+  r.projector.distortion.k2 = -0.3;
+  r.screen.shape = ScreenShape::kMesh;
+  r.screen.curvature_radius_m = 8.0;
+  r.screen.mesh_cells = 512;
+  const LabRig rig(r);
+  const calib::LabParams lp = ModelParams(r);
+  const calib::LabExtParams ext{0.25, -0.3, 1.0 / 8.0};
+  const calib::LabModelConstants c;
+  double worst = 0, worst_thesis = 0, worst_inverse = 0;
+  for (const auto& p : GridPoints(1024, 768, 20, 15)) {
+    const auto truth = rig.TraceProjectorPoint(p);
+    ASSERT_TRUE(truth.has_value());
+    Eigen::Vector2d model, thesis, back;
+    ASSERT_TRUE(calib::ForwardImagedSensorPx(lp, ext, c, p, &model));
+    ASSERT_TRUE(calib::ForwardImagedSensorPx(lp, c, p, &thesis));
+    ASSERT_TRUE(calib::InverseProjectorPx(lp, ext, c, model, &back));
+    worst = std::max(worst, (model - truth->sensor_px).norm());
+    worst_thesis = std::max(worst_thesis, (thesis - truth->sensor_px).norm());
+    worst_inverse = std::max(worst_inverse, (back - p).norm());
+  }
+  std::printf("distorted projector + R = 8 m screen: worst |ray traced - model| extended %.3g px, thesis %.3g px; "
+              "inverse %.3g px\n", worst, worst_thesis, worst_inverse);
+  EXPECT_LT(worst, 5e-3);
+  EXPECT_GT(worst_thesis, 1.0);
+  EXPECT_LT(worst_inverse, 1e-8);
 }
 
 TEST(LabRig, ProjectorRayInvertsToItsLcdPosition) {
