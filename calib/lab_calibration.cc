@@ -450,7 +450,7 @@ LabFitResult FitLabModel(const std::vector<LabPoint>& points, const LabModelCons
   if (o.compute_covariance && best.converged && jacobian_finite) {
     Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
     bool ok = false;
-    if (o.model == LabModelKind::kThesis) {
+    if (o.model == LabModelKind::kThesis && o.ceres_covariance) {
       // ceres::Covariance in the tangent space of the gauge (SubsetManifold).
       ceres::Covariance::Options co;
       co.algorithm_type = ceres::DENSE_SVD;
@@ -469,8 +469,8 @@ LabFitResult FitLabModel(const std::vector<LabPoint>& points, const LabModelCons
       }
     } else {
       // The same (JᵀJ)⁻¹ over the free parameters from the SVD of the
-      // column-normalised Jacobian (ceres's DENSE_SVD covariance does not
-      // survive this model's conditioning in the installed Ceres 2.1).
+      // column-normalised Jacobian (ceres's DENSE_SVD covariance crashes on
+      // the extended model in the installed Ceres 2.1).
       ok = FreeCovariance(r.identifiability, free, &m);
     }
     if (ok) {

@@ -83,6 +83,10 @@ struct LabFitOptions {
   int coarse_points = 40;
   double bound_tolerance = 1e-6;     // a parameter within this fraction of its range of a bound is "on" it
   bool compute_covariance = true;   // and the identifiability analysis
+  // The 14-parameter model's covariance from ceres::Covariance (DENSE_SVD in
+  // the gauge's tangent space); false: from our SVD of the Jacobian, as the
+  // extended model always is. The two agree to 1e-6 (calib/lab_calibration_test).
+  bool ceres_covariance = true;
   std::string source = "lab calibration";  // names the input in error messages
 };
 

@@ -108,6 +108,15 @@ TEST(LabCalibration, NoiseFreeFitPlacesEveryPointExactlyAndFindsThreeNullDirecti
   EXPECT_TRUE(scale_found);
   EXPECT_TRUE(fit.covariance_ok);
   EXPECT_EQ(fit.sigma[kDPl], 0.0);  // fixed
+  // ceres::Covariance (DENSE_SVD, gauge tangent space) is our SVD's.
+  LabFitOptions oc = o;
+  oc.ceres_covariance = false;
+  const LabFitResult fc = FitLabModel(pts, c, oc);
+  ASSERT_TRUE(fc.covariance_ok);
+  for (int i = 0; i < kLabFitParamCount; ++i) {
+    EXPECT_NEAR(fc.sigma[static_cast<size_t>(i)], fit.sigma[static_cast<size_t>(i)], 1e-6 * fit.sigma[static_cast<size_t>(i)] + 1e-15)
+        << LabFitParamName(i);
+  }
 }
 
 // Acceptance 1 (model level): perturbed rigs, Gaussian centroid noise, the
