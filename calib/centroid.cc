@@ -557,21 +557,7 @@ Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const S
     const double v = excess(x, y);
     const double sigma = std::sqrt(std::max(bg[static_cast<int>(frame.ChannelOf(x, y))], 0.0) + read_var);
     if (v <= 5.0 * sigma || frame.dn.at(x, y) >= max_dn) return false;
-    double brightest = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if (dx || dy) brightest = std::max(brightest, excess(x + dx, y + dy));
-      }
-    }
-    if (v <= 4.0 * brightest) return false;
-    // And 6× its same-colour pixels 2 px away: the peak of a very red or
-    // blue star stands far above its differently coloured neighbours.
-    double same = 0;
-    if (x >= 2) same = std::max(same, excess(x - 2, y));
-    if (y >= 2) same = std::max(same, excess(x, y - 2));
-    if (x + 2 < frame.width()) same = std::max(same, excess(x + 2, y));
-    if (y + 2 < frame.height()) same = std::max(same, excess(x, y + 2));
-    return v > 6.0 * same;
+    return IsSharpPixel(excess, x, y, frame.width(), frame.height(), v, 6.0);
   };
   Stamp s;
   s.mode = options.mode;

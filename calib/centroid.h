@@ -31,6 +31,8 @@
 // centre of pixel (i, j) at (i + 0.5, j + 0.5) (docs/conventions.md).
 #pragma once
 
+#include <algorithm>
+
 #include <array>
 #include <limits>
 #include <string>
@@ -141,5 +143,30 @@ double AnalyticMomentBiasPx(double phase_px, double sigma_px, int half_px,
 // The infinite-window Poisson-summation form, for comparison:
 // b(x₀) = Σ_k (−1)^k/(πk) e^{−2π²σ²k²} sin(2πk x₀).
 double AnalyticMomentBiasInfinitePx(double phase_px, double sigma_px);
+
+// A pixel whose excess over the background, v, is far above its noise and
+// sharper than any PSF: more than 4× the excess of each of its 8 neighbours
+// and more than `same_ratio`× that of each of the 4 same-colour pixels 2 px
+// away ((±2, 0), (0, ±2): the same filter on any Bayer mosaic). The first
+// test alone would take the peak of a very red or blue star for a hot pixel
+// (an R pixel's 8 neighbours are G and B, which see little of it); the
+// second cannot be fooled by colour: a PSF of σ ≥ 0.9 px puts ≥ 20 % of its
+// peak into a pixel 2 px away.
+template <typename Excess>
+inline bool IsSharpPixel(const Excess& excess, int x, int y, int width, int height, double v, double same_ratio) {
+  double brightest = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx || dy) brightest = std::max(brightest, excess(x + dx, y + dy));
+    }
+  }
+  if (v <= 4.0 * brightest) return false;
+  double same = 0;
+  if (x >= 2) same = std::max(same, excess(x - 2, y));
+  if (y >= 2) same = std::max(same, excess(x, y - 2));
+  if (x + 2 < width) same = std::max(same, excess(x + 2, y));
+  if (y + 2 < height) same = std::max(same, excess(x, y + 2));
+  return v > same_ratio * same;
+}
 
 }  // namespace starsim::calib

@@ -149,7 +149,7 @@ Image<double> SameColourBoxMean(const Image<double>& v, const detector::FrameMet
   std::vector<Plane> planes;
   for (int py = 0; py < 2; ++py) {
     for (int px = 0; px < 2; ++px) {
-      Plane p{px, py, (w - px + 1) / 2, (h - py + 1) / 2, detector::ChannelAt(g.bayer, px + g.origin_x_px, py + g.origin_y_px), {}};
+      Plane p{px, py, (w - px + 1) / 2, (h - py + 1) / 2, detector::ChannelAt(g.bayer, px + g.origin_x_px, py + g.origin_y_px), {}, {}};
       if (p.pw > 0 && p.ph > 0) planes.push_back(std::move(p));
     }
   }
@@ -447,9 +447,9 @@ std::vector<WindowVariation> WindowedVariation(const Image<double>& image, const
   std::vector<WindowVariation> out;
   for (int c = 0; c < detector::kNumChannels; ++c) {
     if (n[c] < 2) continue;
-    const double m = sum[c] / n[c];
+    const double count = static_cast<double>(n[c]), m = sum[c] / count;
     out.push_back({std::string(detector::ChannelName(static_cast<detector::Channel>(c))), m,
-                   std::sqrt(std::max(0.0, (sum2[c] - n[c] * m * m) / (n[c] - 1)))});
+                   std::sqrt(std::max(0.0, (sum2[c] - count * m * m) / (count - 1)))});
   }
   return out;
 }

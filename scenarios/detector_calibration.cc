@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -204,10 +206,11 @@ struct PerColour {
   std::array<double, 3> sum2{}, floor2{};
   std::array<int64_t, 3> n{};
   void Add(int c, double err2, double floor_var) { sum2[c] += err2, floor2[c] += floor_var, ++n[c]; }
-  double Rms(int c) const { return std::sqrt(sum2[c] / std::max<int64_t>(1, n[c])); }
-  double Floor(int c) const { return std::sqrt(floor2[c] / std::max<int64_t>(1, n[c])); }
-  double RmsAll() const { return std::sqrt((sum2[0] + sum2[1] + sum2[2]) / std::max<int64_t>(1, n[0] + n[1] + n[2])); }
-  double FloorAll() const { return std::sqrt((floor2[0] + floor2[1] + floor2[2]) / std::max<int64_t>(1, n[0] + n[1] + n[2])); }
+  double Rms(int c) const { return std::sqrt(sum2[c] / Count(n[c])); }
+  double Floor(int c) const { return std::sqrt(floor2[c] / Count(n[c])); }
+  double RmsAll() const { return std::sqrt((sum2[0] + sum2[1] + sum2[2]) / Count(n[0] + n[1] + n[2])); }
+  double FloorAll() const { return std::sqrt((floor2[0] + floor2[1] + floor2[2]) / Count(n[0] + n[1] + n[2])); }
+  static double Count(int64_t k) { return static_cast<double>(std::max<int64_t>(1, k)); }
 };
 
 const char* kColour[3] = {"R", "G", "B"};
@@ -377,8 +380,7 @@ nlohmann::json CheckFlat(const DetectorCalibrationScenario& sc, const detector::
   WriteTable31(calib::WindowedVariation(before, f.meta, sc.fpn.window_px), calib::WindowedVariation(after, f.meta, sc.fpn.window_px),
                out_dir, report);
   const double gain = p.SystemGainDnPerE(), r2 = p.read_noise_e * p.read_noise_e;
-  std::array<double, 3> b2{}, a2{}, t2{}, signal{};
-  std::array<int64_t, 3> m{};
+  std::array<double, 3> b2{}, a2{}, t2{}, signal{}, m{};
   const int half = sc.fpn.window_px / 2;
   for (int y = half; y < g.height - half; ++y) {
     for (int x = half; x < g.width - half; ++x) {
@@ -484,30 +486,31 @@ nlohmann::json FaintStars(const DetectorCalibrationScenario& sc, const Calibrate
   for (size_t b = 0; b < raw_bins.total.size(); ++b) {
     if (raw_bins.total[b] == 0) continue;
     const double n = static_cast<double>(raw_bins.total[b]);
-    const double rr = std::sqrt(raw_bins.err2[b] / std::max<int64_t>(1, raw_bins.centroids[b]));
-    const double rc = std::sqrt(cor_bins.err2[b] / std::max<int64_t>(1, cor_bins.centroids[b]));
+    const double rr = std::sqrt(raw_bins.err2[b] / static_cast<double>(std::max<int64_t>(1, raw_bins.centroids[b])));
+    const double rc = std::sqrt(cor_bins.err2[b] / static_cast<double>(std::max<int64_t>(1, cor_bins.centroids[b])));
+    const double found_raw = static_cast<double>(raw_bins.found[b]), found_cor = static_cast<double>(cor_bins.found[b]);
     const double hi = b + 1 < raw_bins.edges_e.size() - 1 ? raw_bins.edges_e[b + 1] : INFINITY;
     csv << Num(raw_bins.edges_e[b]) << "," << Num(hi) << "," << raw_bins.total[b] << "," << raw_bins.found[b] << ","
-        << Num(raw_bins.found[b] / n) << "," << cor_bins.found[b] << "," << Num(cor_bins.found[b] / n) << "," << Num(rr) << ","
+        << Num(found_raw / n) << "," << cor_bins.found[b] << "," << Num(found_cor / n) << "," << Num(rr) << ","
         << Num(rc) << "," << Num(raw_bins.Median(b)) << "," << Num(cor_bins.Median(b)) << "\n";
     const double mid = std::isfinite(hi) ? std::sqrt(std::max(1.0, raw_bins.edges_e[b]) * hi) : 2 * raw_bins.edges_e[b];
-    cr.x.push_back(mid), cr.y.push_back(raw_bins.found[b] / n), cc.x.push_back(mid), cc.y.push_back(cor_bins.found[b] / n);
+    cr.x.push_back(mid), cr.y.push_back(found_raw / n), cc.x.push_back(mid), cc.y.push_back(found_cor / n);
     er.x.push_back(mid), er.y.push_back(raw_bins.Median(b)), ec.x.push_back(mid), ec.y.push_back(cor_bins.Median(b));
     j.push_back({{"star_e_min", raw_bins.edges_e[b]}, {"star_e_max", std::isfinite(hi) ? hi : -1.0}, {"stars", raw_bins.total[b]},
-                 {"completeness_raw", raw_bins.found[b] / n}, {"completeness_corrected", cor_bins.found[b] / n},
+                 {"completeness_raw", found_raw / n}, {"completeness_corrected", found_cor / n},
                  {"centroid_rms_raw_px", rr}, {"centroid_rms_corrected_px", rc},
                  {"centroid_median_raw_px", raw_bins.Median(b)}, {"centroid_median_corrected_px", cor_bins.Median(b)}});
   }
-  csv << "# false detections per frame: raw " << Num(raw_bins.false_detections / static_cast<double>(sc.star_frames))
-      << ", corrected " << Num(cor_bins.false_detections / static_cast<double>(sc.star_frames)) << "\n";
+  csv << "# false detections per frame: raw " << Num(static_cast<double>(raw_bins.false_detections) / sc.star_frames)
+      << ", corrected " << Num(static_cast<double>(cor_bins.false_detections) / sc.star_frames) << "\n";
   comp.series = {cr, cc};
   cent.series = {er, ec};
   WriteTextAtomically(out_dir / "faint_stars.csv", csv.str());
   plot::WriteLinePlot((out_dir / "faint_stars.png").string(), comp);
   plot::WriteLinePlot((out_dir / "faint_centroids.png").string(), cent);
   return {{"bins", j},
-          {"false_per_frame_raw", raw_bins.false_detections / static_cast<double>(sc.star_frames)},
-          {"false_per_frame_corrected", cor_bins.false_detections / static_cast<double>(sc.star_frames)},
+          {"false_per_frame_raw", static_cast<double>(raw_bins.false_detections) / sc.star_frames},
+          {"false_per_frame_corrected", static_cast<double>(cor_bins.false_detections) / sc.star_frames},
           {"frames", sc.star_frames}};
 }
 
@@ -575,7 +578,6 @@ nlohmann::json Sweep(const DetectorCalibrationScenario& sc, const detector::Dete
       << " px centred window, n_dark = " << sc.dark_frames << "\nparameter,value,n1,n2,window_px,outlier_p,rms_k_hat_minus_k,floor,ratio\n";
   nlohmann::json j = nlohmann::json::array();
   std::map<std::string, plot::Figure> figures;
-  const detector::DetectorParams& p = det.params();
   for (auto& s : points) {
     const Image<float> k_hat = s.fpn->Finish();
     const auto counts = InteriorWindowCounts(dark.geometry, s.window_px);
@@ -592,7 +594,7 @@ nlohmann::json Sweep(const DetectorCalibrationScenario& sc, const detector::Dete
         ++n;
       }
     }
-    const double rms = std::sqrt(e2 / n), floor = std::sqrt(f2 / n);
+    const double rms = std::sqrt(e2 / static_cast<double>(n)), floor = std::sqrt(f2 / static_cast<double>(n));
     csv << s.parameter << "," << Num(s.value) << "," << s.n1 << "," << s.n2 << "," << s.window_px << "," << Num(s.p) << ","
         << Num(rms) << "," << Num(floor) << "," << Num(rms / floor) << "\n";
     j.push_back({{"parameter", s.parameter}, {"value", s.value}, {"rms_k_hat_minus_k", rms}, {"floor", floor}, {"ratio", rms / floor}});

@@ -169,7 +169,7 @@ calib::PhotonTransferInput ReadStacks(const std::string& dir) {
     }
     double level = 0;
     for (const Frame& f : stack) level += f.dn.data[f.dn.data.size() / 2];
-    levels.emplace_back(level / stack.size(), std::move(stack));
+    levels.emplace_back(level / static_cast<double>(stack.size()), std::move(stack));
   }
   std::sort(levels.begin(), levels.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& l : levels) in.flat_levels.push_back(std::move(l.second));
