@@ -145,6 +145,20 @@ struct EdgeTable {
   double Interval(int l, int r) const { return u[l] > 0 ? sf[l] - sf[r] : cdf[r] - cdf[l]; }
 };
 
+// Pixel p's model value and gradient in (x, y, σ) from edge tables filled at
+// q = (x, y, σ, N_group...), whose first edges are x_lo, y_lo.
+ModelValue PixelModel(const EdgeTable& ex, const EdgeTable& ey, int x_lo, int y_lo, const StampPixel& p, const double* q) {
+  const int xl = p.x0 - x_lo, xr = xl + p.size, yl = p.y0 - y_lo, yr = yl + p.size;
+  const double ax = ex.Interval(xl, xr), ay = ey.Interval(yl, yr), s = q[2], n = q[3 + p.group];
+  ModelValue m;
+  m.f = ax * ay;
+  m.mu = p.background_e + n * m.f;
+  m.dx = -n * ay * (ex.pdf[xr] - ex.pdf[xl]) / s;
+  m.dy = -n * ax * (ey.pdf[yr] - ey.pdf[yl]) / s;
+  m.ds = -n * (ay * (ex.u[xr] * ex.pdf[xr] - ex.u[xl] * ex.pdf[xl]) + ax * (ey.u[yr] * ey.pdf[yr] - ey.u[yl] * ey.pdf[yl])) / s;
+  return m;
+}
+
 // Whole-stamp cost with analytic Jacobian: LSQ residual μ − d (eq. 4.7), or
 // the signed Poisson deviance of the shifted-Poisson data d + σ_r².
 class StampCost final : public ceres::CostFunction {
@@ -167,17 +181,7 @@ class StampCost final : public ceres::CostFunction {
     ey_.Fill(y_lo_, y_hi_, q[1], s);
     for (size_t i = 0; i < pixels_.size(); ++i) {
       const StampPixel& p = *pixels_[i];
-      // The same quantities as StampModel::At, from the edge tables.
-      const int xl = p.x0 - x_lo_, xr = xl + p.size, yl = p.y0 - y_lo_, yr = yl + p.size;
-      const double ax = ex_.Interval(xl, xr), ay = ey_.Interval(yl, yr);
-      const double n = q[3 + p.group];
-      ModelValue m;
-      m.f = ax * ay;
-      m.mu = p.background_e + n * m.f;
-      m.dx = -n * ay * (ex_.pdf[xr] - ex_.pdf[xl]) / s;
-      m.dy = -n * ax * (ey_.pdf[yr] - ey_.pdf[yl]) / s;
-      m.ds = -n * (ay * (ex_.u[xr] * ex_.pdf[xr] - ex_.u[xl] * ex_.pdf[xl]) +
-                   ax * (ey_.u[yr] * ey_.pdf[yr] - ey_.u[yl] * ey_.pdf[yl])) / s;
+      const ModelValue m = PixelModel(ex_, ey_, x_lo_, y_lo_, p, q);
       double r, dr_dmu;
       if (ml_) {
         const double mu = m.mu + p.read_var_e2;
@@ -268,18 +272,7 @@ class StampModel {
   int params() const { return np_; }
 
   // Pixel i's model value and gradient at the tables last filled.
-  ModelValue At(const StampPixel& p, const double* q) const {
-    const int xl = p.x0 - x_lo_, xr = xl + p.size, yl = p.y0 - y_lo_, yr = yl + p.size;
-    const double ax = ex_.Interval(xl, xr), ay = ey_.Interval(yl, yr), s = q[2], n = q[3 + p.group];
-    ModelValue m;
-    m.f = ax * ay;
-    m.mu = p.background_e + n * m.f;
-    m.dx = -n * ay * (ex_.pdf[xr] - ex_.pdf[xl]) / s;
-    m.dy = -n * ax * (ey_.pdf[yr] - ey_.pdf[yl]) / s;
-    m.ds = -n * (ay * (ex_.u[xr] * ex_.pdf[xr] - ex_.u[xl] * ex_.pdf[xl]) +
-                 ax * (ey_.u[yr] * ey_.pdf[yr] - ey_.u[yl] * ey_.pdf[yl])) / s;
-    return m;
-  }
+  ModelValue At(const StampPixel& p, const double* q) const { return PixelModel(ex_, ey_, x_lo_, y_lo_, p, q); }
   void Fill(const double* q) const {
     ex_.Fill(x_lo_, x_hi_, q[0], q[2]);
     ey_.Fill(y_lo_, y_hi_, q[1], q[2]);

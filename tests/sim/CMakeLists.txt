@@ -1,6 +1,6 @@
 starsim_add_test(catalog_test SRCS catalog_test.cc DEPS starsim::sim)
 starsim_add_test(attitude_test SRCS attitude_test.cc DEPS starsim::sim)
 starsim_add_test(sky_renderer_test SRCS sky_renderer_test.cc DEPS starsim::sim)
-starsim_add_test(lab_rig_test SRCS lab_rig_test.cc DEPS starsim::sim starsim::calib)
+starsim_add_test(lab_rig_test SRCS lab_rig_test.cc DEPS starsim::sim starsim::calib starsim::scenarios)
 starsim_add_test(lab_render_test SRCS lab_render_test.cc DEPS starsim::sim)
 starsim_add_test(lab_patterns_test SRCS lab_patterns_test.cc DEPS starsim::sim)

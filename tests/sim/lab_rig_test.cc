@@ -2,6 +2,7 @@
 // (calib/lab_model.h, an independent implementation): issue 6 acceptance 1
 // (agreement within 0.001 px over the grid) and 4 (bad rig input).
 #include "sim/lab_rig.h"
+#include "scenarios/lab_scenario.h"
 
 #include <cmath>
 #include <cstdio>
@@ -41,31 +42,12 @@ LabRigParams IdealRig() {
   return r;
 }
 
-// The rig's truth in the 14 lab parameters (the mapping docs/lab.md states).
-calib::LabParams ModelParams(const LabRigParams& r) {
-  calib::LabParams lp{};
-  lp[calib::kFP] = r.projector.focal_length_m / r.projector.nominal_focal_length_m;
-  lp[calib::kFS] = r.sensor.camera.focal_length_m / r.sensor.nominal_focal_length_m;
-  lp[calib::kSPx] = r.sensor.position_m.x();
-  lp[calib::kSPy] = r.sensor.position_m.y();
-  lp[calib::kSPz] = r.sensor.position_m.z();
-  lp[calib::kPhiS] = r.sensor.phi_rad;
-  lp[calib::kThetaS] = r.sensor.theta_rad;
-  lp[calib::kPsiS] = r.sensor.psi_rad;
-  lp[calib::kPhiPl] = r.screen.tilt_x_rad;
-  lp[calib::kThetaPl] = r.screen.tilt_y_rad;
-  lp[calib::kDPl] = r.screen.distance_m;
-  lp[calib::kOAx] = r.sensor.camera.distortion.center_x_px;
-  lp[calib::kOAy] = r.sensor.camera.distortion.center_y_px;
-  lp[calib::kK] = r.sensor.camera.distortion.k;
-  return lp;
-}
 
 // Largest sensor-position difference between ray tracing and the model
 // over the 20 × 15 grid of Table 2.2 plus the LCD corners.
 double WorstDifferencePx(const LabRigParams& params, double* worst_direction_rad) {
   const LabRig rig(params);
-  const calib::LabParams lp = ModelParams(params);
+  const calib::LabParams lp = scenarios::LabParamsFromRig(params);
   const calib::LabModelConstants c;
   auto points = GridPoints(1024, 768, 20, 15);
   for (double u : {0.0, 1024.0}) {
@@ -128,7 +110,7 @@ TEST(LabRig, ExtendedModelMatchesADistortedProjectorAndACurvedScreen) {
   r.screen.curvature_radius_m = 8.0;
   r.screen.mesh_cells = 512;
   const LabRig rig(r);
-  const calib::LabParams lp = ModelParams(r);
+  const calib::LabParams lp = scenarios::LabParamsFromRig(r);
   const calib::LabExtParams ext{0.25, -0.3, 1.0 / 8.0};
   const calib::LabModelConstants c;
   double worst = 0, worst_thesis = 0, worst_inverse = 0;
