@@ -32,6 +32,8 @@ enum class Stream : uint64_t {
   kSensorFixedPattern = 16,  // keyed by the sensor serial, not the frame seed
   kScenarioSampling = 32,
   kCalibrationCard = 33,   // card positions of the simulated detector calibration
+  kStudySweep = 34,        // a study's random sweep values, counter (trial, axis, 0)
+  kDatasetRobustness = 35, // a dataset's false, missing and dimmed stars, counter (frame, kind, 0)
 };
 
 // A sequence of draws for one counter prefix (trial, frame, pixel). Each

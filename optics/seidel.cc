@@ -591,16 +591,28 @@ namespace {
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void AccumulateTaps(const float* const* ptr, const float* wt, int taps, long offset, int inner_sign, int inner_n,
                     float* __restrict acc) {
-  for (int k = 0; k < inner_n; ++k) acc[k] = 0.0f;
-  for (int t = 0; t < taps; ++t) {
-    const float* p = ptr[t] + offset;
-    const float w = wt[t];
-    if (inner_sign > 0) {
-      for (int k = 0; k < inner_n; ++k) acc[k] += w * p[k];
-    } else {
-      for (int k = 0; k < inner_n; ++k) acc[k] += w * p[-k];
+  // A mirrored row (inner_sign < 0) is accumulated forwards from its far end
+  // into acc reversed, then flipped. Blocks of 16 elements stay in registers
+  // across the taps. Every element gets the same operations in the same
+  // order as a plain loop over taps (bit-identical), but the code vectorises.
+  const long start = offset + (inner_sign > 0 ? 0 : -(inner_n - 1));
+  constexpr int kBlock = 16;
+  int k0 = 0;
+  for (; k0 + kBlock <= inner_n; k0 += kBlock) {
+    float a[kBlock] = {};
+    for (int t = 0; t < taps; ++t) {
+      const float* p = ptr[t] + start + k0;
+      const float w = wt[t];
+      for (int j = 0; j < kBlock; ++j) a[j] += w * p[j];
     }
+    for (int j = 0; j < kBlock; ++j) acc[k0 + j] = a[j];
   }
+  for (int k = k0; k < inner_n; ++k) {
+    float a = 0.0f;
+    for (int t = 0; t < taps; ++t) a += wt[t] * ptr[t][start + k];
+    acc[k] = a;
+  }
+  if (inner_sign < 0) std::reverse(acc, acc + inner_n);
 }
 
 }  // namespace

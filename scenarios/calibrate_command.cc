@@ -187,6 +187,8 @@ void CheckArgs(const CalibrateArgs& a) {
 
 }  // namespace
 
+Command AddCalibrateLensCommand(CLI::App* calibrate);  // calibrate_lens.cc (`calibrate lens`)
+
 Command AddCalibrateCommand(CLI::App& parent) {
   auto a = std::make_shared<CalibrateArgs>();
   auto* calibrate = parent.add_subcommand("calibrate", "Calibrations of the thesis on frames (simulated or captured)");
@@ -206,7 +208,8 @@ Command AddCalibrateCommand(CLI::App& parent) {
   det->add_option("--dark-step-dn", a->dark_step_dn, "Compact storage: dark step, DN (default 0.5)");
   det->add_option("--gain-bytes", a->gain_bytes, "Compact storage: bytes per pixel of K (1 or 2)");
   det->add_option("-o,--output", a->out_dir, "Output directory")->capture_default_str();
-  return {calibrate, [a] {
+  return {calibrate, [a, lens = AddCalibrateLensCommand(calibrate)] {
+            if (lens.app->parsed()) return lens.run();
             CheckArgs(*a);
             return a->simulate ? RunSimulated(*a) : RunFromFiles(*a);
           }};

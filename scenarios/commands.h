@@ -24,6 +24,10 @@ Command AddPsfMapCommand(CLI::App& parent);  // psf_map_command.cc (`starsim psf
 std::vector<Command> AddDetectorCommands(CLI::App& parent);  // detector_commands.cc (`frames`, `ptc`)
 Command AddCalibrateCommand(CLI::App& parent);  // calibrate_command.cc (`calibrate detector`)
 Command AddRunCommand(CLI::App& parent);        // run_command.cc (`run SCENARIO`, any kind)
+Command AddMergeCommand(CLI::App& parent);      // run_command.cc (`merge SHARD_DIRS`)
+Command AddDatasetCommand(CLI::App& parent);    // run_command.cc (`dataset SCENARIO`)
+Command AddCaptureCommand(CLI::App& parent);    // capture_command.cc (`capture`, V4L2 and raw import)
+Command AddCentroidCommand(CLI::App& parent);   // centroid_command.cc (`centroid --frames DIR`)
 
 // Every command, the default (render) first.
 inline std::vector<Command> AddAllCommands(CLI::App& parent) {
@@ -35,6 +39,10 @@ inline std::vector<Command> AddAllCommands(CLI::App& parent) {
   for (Command& c : AddDetectorCommands(parent)) commands.push_back(std::move(c));
   commands.push_back(AddCalibrateCommand(parent));
   commands.push_back(AddRunCommand(parent));
+  commands.push_back(AddMergeCommand(parent));
+  commands.push_back(AddDatasetCommand(parent));
+  commands.push_back(AddCaptureCommand(parent));
+  commands.push_back(AddCentroidCommand(parent));
   return commands;
 }
 

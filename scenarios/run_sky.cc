@@ -46,7 +46,7 @@ SkyScenario WithLensDistortion(SkyScenario sc) {
 }
 
 std::unique_ptr<optics::Psf> MakePsf(const SkyScenario& sc, const optics::Camera& camera,
-                                     const detector::DetectorParams& det) {
+                                     const detector::DetectorParams& det) {  // sc with the lens distortion
   if (sc.psf.model == "seidel") {
     optics::SeidelPsfOptions options;
     options.threads = sc.threads;
@@ -130,27 +130,53 @@ nlohmann::json TruthJson(const SkyPipeline& p, const sim::SkyFrame& f, const sim
 
 }  // namespace
 
+std::shared_ptr<const SkyCatalog> LoadSkyCatalog(const SkyScenario& scenario) {
+  auto out = std::make_shared<SkyCatalog>();
+  out->catalog = LoadCatalog(scenario);
+  out->index = std::make_unique<sim::StarIndex>(out->catalog);
+  return out;
+}
+
+std::shared_ptr<const optics::Psf> MakeSkyPsf(const SkyScenario& scenario) {
+  const SkyScenario sc = WithLensDistortion(scenario);
+  return MakePsf(sc, optics::Camera(sc.camera), sc.detector);
+}
+
+sim::SkyScene SceneOf(const SkyScenario& sc) {
+  sim::SkyScene scene;
+  scene.attitude = ScenarioAttitude(sc);
+  scene.exposure_s = sc.exposure_s;
+  scene.render_mag_limit = sc.catalog_mag_limit;
+  scene.sky_background_vmag_per_arcsec2 = sc.sky_background_vmag_per_arcsec2;
+  return scene;
+}
+
 SkyPipeline::SkyPipeline(const SkyScenario& scenario)
+    : SkyPipeline(scenario, LoadSkyCatalog(scenario), MakeSkyPsf(scenario), detector::DetectorModel(scenario.detector)) {}
+
+SkyPipeline::SkyPipeline(const SkyScenario& scenario, std::shared_ptr<const SkyCatalog> catalog,
+                         std::shared_ptr<const optics::Psf> psf, const detector::DetectorModel& detector)
     : scenario_(WithLensDistortion(scenario)),
-      catalog_(LoadCatalog(scenario)),
+      catalog_(std::move(catalog)),
       camera_(scenario_.camera),
-      detector_(scenario.detector) {
-  index_ = std::make_unique<sim::StarIndex>(catalog_);
-  psf_ = MakePsf(scenario_, camera_, scenario_.detector);
-  renderer_ = std::make_unique<sim::SkyRenderer>(catalog_, *index_, camera_, *psf_, detector_);
-  scene_.attitude = ScenarioAttitude(scenario_);
-  scene_.exposure_s = scenario_.exposure_s;
-  scene_.render_mag_limit = scenario_.catalog_mag_limit;
-  scene_.sky_background_vmag_per_arcsec2 = scenario_.sky_background_vmag_per_arcsec2;
+      psf_(std::move(psf)),
+      detector_(detector),
+      scene_(SceneOf(scenario_)) {
+  renderer_ = std::make_unique<sim::SkyRenderer>(catalog_->catalog, *catalog_->index, camera_, *psf_, detector_);
 }
 
 sim::SkyFrame SkyPipeline::RenderFrame(uint64_t frame_index) const {
+  return RenderScene(scene_, 0, frame_index, scenario_.threads);
+}
+
+sim::SkyFrame SkyPipeline::RenderScene(const sim::SkyScene& scene, uint64_t trial, uint64_t frame_index, int threads) const {
   sim::RenderRequest req;
   req.seed = scenario_.seed;
+  req.trial = trial;
   req.frame = frame_index;
-  req.threads = scenario_.threads;
+  req.threads = threads;
   req.window = scenario_.window;
-  sim::SkyFrame f = renderer_->Render(scene_, req);
+  sim::SkyFrame f = renderer_->Render(scene, req);
   f.frame.meta.camera_model = "thesis-class 5 MP GRBG CMOS (starsim model)";
   f.frame.meta.extra["SCENHASH"] = ScenarioHash(scenario_);
   f.frame.meta.extra["SEED"] = std::to_string(scenario_.seed);
@@ -186,7 +212,7 @@ void SkyPipeline::WriteFrame(const sim::SkyFrame& f, const std::filesystem::path
     detector::WritePreviewPng8(out_dir / (stem + "_preview.png"), f.frame.dn, preview);
   }
   if (o.truth) {
-    sim::WriteTruthCsv(out_dir / (stem + "_truth.csv"), catalog_, f.stars,
+    sim::WriteTruthCsv(out_dir / (stem + "_truth.csv"), catalog_->catalog, f.stars,
                        {"scenario hash " + ScenarioHash(scenario_) + ", seed " + std::to_string(scenario_.seed) +
                         ", frame " + std::to_string(f.frame.meta.frame_index) + ", starsim " + kVersion});
     WriteTextAtomically(out_dir / (stem + "_truth.json"), truth.dump(2) + "\n");

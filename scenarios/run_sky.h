@@ -22,25 +22,43 @@
 
 namespace starsim::scenarios {
 
+// The parts of a pipeline that are costly to build and that pipelines of
+// the same catalog section, or the same camera and lens, share (studies build
+// each once per distinct value).
+struct SkyCatalog {
+  sim::Catalog catalog;
+  std::unique_ptr<sim::StarIndex> index;
+};
+std::shared_ptr<const SkyCatalog> LoadSkyCatalog(const SkyScenario& scenario);
+std::shared_ptr<const optics::Psf> MakeSkyPsf(const SkyScenario& scenario);
+
 // Everything built once from a scenario and shared by its frames.
 class SkyPipeline {
  public:
   explicit SkyPipeline(const SkyScenario& scenario);
+  // From shared parts; a DetectorModel copy shares its fixed-pattern cache.
+  SkyPipeline(const SkyScenario& scenario, std::shared_ptr<const SkyCatalog> catalog,
+              std::shared_ptr<const optics::Psf> psf, const detector::DetectorModel& detector);
 
   sim::SkyFrame RenderFrame(uint64_t frame_index) const;
+  // A frame of another scene (a dataset's smear, false stars...) under this
+  // pipeline's camera, numbered frame_index, noise keyed by (seed, trial, frame_index).
+  sim::SkyFrame RenderScene(const sim::SkyScene& scene, uint64_t trial, uint64_t frame_index, int threads) const;
   void WriteFrame(const sim::SkyFrame& frame, const std::filesystem::path& out_dir) const;
 
-  const sim::Catalog& catalog() const { return catalog_; }
+  const sim::Catalog& catalog() const { return catalog_->catalog; }
+  const sim::SkyRenderer& renderer() const { return *renderer_; }
+  void UseRateTable(std::shared_ptr<const std::vector<std::array<double, 3>>> table) { renderer_->UseRateTable(std::move(table)); }
+  const detector::DetectorModel& detector() const { return detector_; }
   const optics::Camera& camera() const { return camera_; }
   const SkyScenario& scenario() const { return scenario_; }
   sim::SkyScene scene() const { return scene_; }
 
  private:
   SkyScenario scenario_;
-  sim::Catalog catalog_;
-  std::unique_ptr<sim::StarIndex> index_;
+  std::shared_ptr<const SkyCatalog> catalog_;
   optics::Camera camera_;
-  std::unique_ptr<optics::Psf> psf_;
+  std::shared_ptr<const optics::Psf> psf_;
   detector::DetectorModel detector_;
   std::unique_ptr<sim::SkyRenderer> renderer_;
   sim::SkyScene scene_;
@@ -50,6 +68,9 @@ struct RunSummary {
   int frames_written = 0;
   double seconds = 0.0;
 };
+
+// The scene (attitude, exposure, sky) a scenario describes.
+sim::SkyScene SceneOf(const SkyScenario& scenario);
 
 // Renders and writes every frame of the scenario into out_dir.
 RunSummary RunSkyScenario(const SkyScenario& scenario, const std::filesystem::path& out_dir,

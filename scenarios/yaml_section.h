@@ -146,6 +146,9 @@ class Section {
   }
 
   const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+  // The node at key, undefined when absent or null (for lists of mappings).
+  YAML::Node Raw(const std::string& key) const { return Get(key); }
 
   Section Child(const std::string& key) {
     return Section(Get(key), Path(key), file_);

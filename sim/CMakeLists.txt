@@ -1,5 +1,5 @@
 starsim_add_library(sim
-  SRCS catalog.cc star_index.cc embedded_catalog.S attitude.cc wcs.cc sky_renderer.cc truth_io.cc lab_rig.cc lab_render.cc lab_patterns.cc
+  SRCS catalog.cc star_index.cc embedded_catalog.S attitude.cc wcs.cc sky_renderer.cc truth_io.cc lab_rig.cc lab_render.cc lab_patterns.cc lens_rig.cc
   PUBLIC_DEPS starsim::core starsim::optics starsim::detector Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The embedded catalog is assembled into the library with .incbin.

@@ -16,7 +16,9 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -31,13 +33,40 @@
 
 namespace starsim::sim {
 
+// A source that is not in the catalog (a planet, a satellite: a false star
+// for the star-ID software), at a fixed ICRS direction.
+struct ExtraSource {
+  Eigen::Vector3d u_icrs = Eigen::Vector3d::UnitZ();
+  double v_mag = 0.0, b_v = 0.65;
+};
+
+// Electrons added to one sensor pixel (a cosmic-ray hit, an extra hot pixel).
+struct PixelHit {
+  int x_px = 0, y_px = 0;  // full-sensor pixel
+  double e = 0.0;
+};
+
 struct SkyScene {
+  // The attitude at the reference time t_ref: the middle of the first row's
+  // exposure (the middle of every row's without a rolling shutter).
   Attitude attitude = Attitude::FromRaDecRoll(0, 0, 0);
   double exposure_s = 1.0;
   double render_mag_limit = 99.0;  // stars fainter than this are neither rendered nor listed
   // Sky background surface brightness, V mag per arcsec², solar colour;
   // +inf for none.
   double sky_background_vmag_per_arcsec2 = std::numeric_limits<double>::infinity();
+  // Body rate ω in the sensor frame, rad/s: R_sensor_from_icrs(t) =
+  // exp([ω]× (t − t_ref)) R(t_ref). Stars smear along their paths, each
+  // pixel collecting exactly the light of its exposure interval (flux is
+  // conserved).
+  Eigen::Vector3d rate_sensor_rad_per_s = Eigen::Vector3d::Zero();
+  // Rolling shutter: row r is exposed over [r·line_time, r·line_time + T].
+  double line_time_s = 0.0;
+  // Multiplies a catalog star's electrons (index into Catalog::stars): 0 for
+  // a missing star, < 1 dimmed, 10^(−0.4 δm) for magnitude noise. Empty = 1.
+  std::function<double(int star_index)> star_flux_scale;
+  std::vector<ExtraSource> extra_sources;
+  std::vector<PixelHit> pixel_hits;
 };
 
 struct Window {
@@ -59,7 +88,9 @@ struct RenderRequest {
 // where the PSF is centred; and the centroid of the light actually rendered
 // (the chief ray plus e.g. coma's shift, 2 F# W131 H outward).
 struct StarTruth {
-  int star_index = 0;                  // into Catalog::stars
+  int star_index = 0;                  // into Catalog::stars; −1 − k for SkyScene::extra_sources[k]
+  double b_v = 0.65;                   // colour of the rendered spectrum
+  double flux_scale = 1.0;             // SkyScene::star_flux_scale (expected_e includes it)
   double x_px = 0, y_px = 0;           // chief ray (distorted position)
   double ideal_x_px = 0, ideal_y_px = 0;        // pinhole, no distortion
   // Electron-weighted centroid of the star's pixel-integrated PSF stamps over
@@ -74,7 +105,8 @@ struct SkyFrame {
   detector::Frame frame;
   Image<float> expected_e;        // mean electrons per pixel: PRNU × (stars + sky) + dark map (before the full well)
   Image<float> expected_star_e;   // mean electrons per pixel from stars alone
-  std::vector<StarTruth> stars;   // centres on the window (the detector), brightest first
+  std::vector<StarTruth> stars;   // catalog stars centred on the window (the detector), brightest first
+  std::vector<StarTruth> extra_sources;  // SkyScene::extra_sources centred on the window
   std::array<double, 3> sky_e_per_px{};  // background electrons per pixel per channel
 };
 
@@ -84,6 +116,18 @@ class SkyRenderer {
               const optics::Psf& psf, const detector::DetectorModel& detector);
 
   SkyFrame Render(const SkyScene& scene, const RenderRequest& request) const;
+
+  // Stamp mode: only the given windows, each a SkyFrame whose pixels are
+  // bit-identical to the same pixels of the whole frame (same stars, same
+  // random-number counters); the stars are projected once for all windows.
+  std::vector<SkyFrame> RenderWindows(const SkyScene& scene, const RenderRequest& request,
+                                      const std::vector<Window>& windows) const;
+
+  // Electrons per second per channel of every catalog star through this
+  // camera (what ProjectStars computes star by star); studies that render
+  // many frames share one table (UseRateTable) instead.
+  std::vector<std::array<double, 3>> ElectronRateTable(int threads) const;
+  void UseRateTable(std::shared_ptr<const std::vector<std::array<double, 3>>> table) { rate_table_ = std::move(table); }
 
   // Stars of the catalog whose image centres fall within margin_px of the
   // detector, with their expected electrons (no pixels rendered).
@@ -95,16 +139,38 @@ class SkyRenderer {
     double enclosed_g = 0;                    // green fraction on the detector
     double light_e = 0, light_x = 0, light_y = 0;  // for the rendered centroid
   };
-  // Adds the sensor rows [row0, row1) of star t's stamps, every channel, to
-  // image (window coordinates); with sums, also its truth over the whole stamp.
-  void RenderStamps(const StarTruth& t, const Window& win, int row0, int row1, StampSums* sums,
-                    Image<float>* image) const;
+  // A star to render: its truth at t_ref, the image positions its light is
+  // spread over (one without motion; sub-steps of ≤ 0.25 px along the smear
+  // path with their time intervals), and the box its stamps can touch.
+  struct PathStep {
+    double x_px, y_px, t0_s, t1_s;
+  };
+  struct Candidate {
+    StarTruth truth;
+    std::vector<PathStep> path;
+    double x_lo, x_hi, y_lo, y_hi;  // sensor pixels the stamps can reach
+  };
+  // Catalog stars and extra sources whose images can reach the detector
+  // during the exposure (extras after the stars).
+  std::vector<Candidate> Candidates(const SkyScene& scene) const;
+  SkyFrame RenderWindow(const SkyScene& scene, const RenderRequest& request, const Window& win,
+                        const std::vector<Candidate>& candidates, const std::array<double, 3>& sky_e_per_px) const;
+  std::array<double, 3> SkyElectronsPerPixel(const SkyScene& scene) const;  // background, each channel
+  // Adds the sensor rows [row0, row1) of a candidate's stamps, every channel
+  // and every path step, to image (window coordinates); with sums, also its
+  // truth over the whole stamps.
+  void RenderStamps(const SkyScene& scene, const Candidate& c, const Window& win, int row0, int row1,
+                    StampSums* sums, Image<float>* image) const;
+  static void AddRowSums(const double* row, int x0, int width, int y, double e_c, double weight, bool count_enclosed,
+                         int sensor_w, StampSums* sums);
 
   const Catalog& catalog_;
   const StarIndex& index_;
   const optics::Camera& camera_;
   const optics::Psf& psf_;
   const detector::DetectorModel& detector_;
+  std::shared_ptr<const std::vector<std::array<double, 3>>> rate_table_;
+  std::array<double, 3> RatePerS(int star_index) const;
 };
 
 }  // namespace starsim::sim

@@ -137,6 +137,144 @@ TEST_F(SkyRendererTest, WindowIsTheSamePixelsAsTheWholeFrame) {
   }
 }
 
+// A star far from any other of V <= 8 (no neighbour within 40 px), for the motion tests.
+const StarTruth* IsolatedBrightStar(const std::vector<StarTruth>& stars, const Catalog& catalog) {
+  for (const auto& t : stars) {
+    if (catalog.stars[t.star_index].v_mag > 4.0 || t.x_px < 300 || t.y_px < 300 || t.x_px > 2292 || t.y_px > 1644) continue;
+    bool alone = true;
+    for (const auto& o : stars) alone &= (&o == &t) || std::hypot(o.x_px - t.x_px, o.y_px - t.y_px) > 40.0;
+    if (alone) return &t;
+  }
+  return nullptr;
+}
+
+double WindowSum(const Image<float>& img) {
+  double s = 0;
+  for (float v : img.data) s += v;
+  return s;
+}
+
+// The motion tests use a monochrome sensor: with a colour mosaic, the share
+// of a star's light that lands on its channel's pixels depends on the
+// sub-pixel phase (by ~0.1% at σ = 1.2 px), which would hide the smear's own
+// flux error.
+class MonoSkyRendererTest : public SkyRendererTest {
+ protected:
+  MonoSkyRendererTest()
+      : mono_(MonoParams()), renderer_(catalog_, index_, camera_, psf_, mono_) {}
+  static detector::DetectorParams MonoParams() {
+    detector::DetectorParams p = detector::DetectorParams{}.WithoutFixedPattern();
+    p.bayer = detector::BayerPattern::kMono;
+    return p;
+  }
+  detector::DetectorModel mono_;
+  SkyRenderer renderer_;
+};
+
+TEST_F(MonoSkyRendererTest, SmearConservesFluxAndCentresOnTheReferenceAttitude) {
+  const auto stars = renderer_.ProjectStars(scene_, 0.0);
+  const StarTruth* star = IsolatedBrightStar(stars, catalog_);
+  ASSERT_NE(star, nullptr);
+  RenderRequest req;
+  req.window = {static_cast<int>(star->x_px) - 32, static_cast<int>(star->y_px) - 32, 64, 64};
+  const SkyFrame still = renderer_.Render(scene_, req);
+  SkyScene moving = scene_;
+  // 0.1°/s about the sensor y axis: the image moves along x by ω f = 9.5 px/s, 4.8 px in 0.5 s.
+  moving.rate_sensor_rad_per_s = {0.0, 0.1 * kDeg, 0.0};
+  const SkyFrame smeared = renderer_.Render(moving, req);
+  // Flux: the same electrons, spread over more pixels (float sums of ~4000 terms: 1e-5).
+  EXPECT_NEAR(WindowSum(smeared.expected_star_e) / WindowSum(still.expected_star_e), 1.0, 1e-5);
+  double peak_still = 0, peak_smeared = 0;
+  for (float v : still.expected_star_e.data) peak_still = std::max(peak_still, double(v));
+  for (float v : smeared.expected_star_e.data) peak_smeared = std::max(peak_smeared, double(v));
+  EXPECT_LT(peak_smeared, 0.7 * peak_still);  // a Gaussian of σ 1.2 px smeared over 4.8 px: 0.60 before pixelisation
+  // Constant rate: the time-averaged image sits at the t_ref (mid-exposure)
+  // position to second order in the angle (4.8 px path: < 0.01 px).
+  const auto find = [&](const SkyFrame& f) {
+    for (const auto& t : f.stars) if (t.star_index == star->star_index) return t;
+    return StarTruth{};
+  };
+  const StarTruth a = find(still), b = find(smeared);
+  EXPECT_NEAR(b.centroid_x_px, a.centroid_x_px, 0.01);
+  EXPECT_NEAR(b.centroid_y_px, a.centroid_y_px, 0.01);
+  // The light is spread along x over the path: second moment grows by L²/12.
+  double sxx_a = 0, sxx_b = 0, wa = 0, wb = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const double px = req.window.x0_px + x + 0.5;
+      wa += still.expected_star_e.at(x, y), sxx_a += still.expected_star_e.at(x, y) * std::pow(px - a.centroid_x_px, 2);
+      wb += smeared.expected_star_e.at(x, y), sxx_b += smeared.expected_star_e.at(x, y) * std::pow(px - b.centroid_x_px, 2);
+    }
+  }
+  const double path_px = 0.1 * kDeg * 0.5 * camera_.focal_length_px();
+  EXPECT_NEAR(sxx_b / wb - sxx_a / wa, path_px * path_px / 12.0, 0.02 * path_px * path_px / 12.0);
+}
+
+TEST_F(MonoSkyRendererTest, RollingShutterShiftsEachRowByItsExposureTime) {
+  const auto stars = renderer_.ProjectStars(scene_, 0.0);
+  const StarTruth* star = IsolatedBrightStar(stars, catalog_);
+  ASSERT_NE(star, nullptr);
+  RenderRequest req;
+  req.window = {static_cast<int>(star->x_px) - 32, static_cast<int>(star->y_px) - 32, 64, 64};
+  SkyScene scene = scene_;
+  scene.exposure_s = 0.01;  // a short exposure: little smear, the row delay dominates
+  scene.rate_sensor_rad_per_s = {0.0, 0.5 * kDeg, 0.0};
+  const SkyFrame global = renderer_.Render(scene, req);
+  scene.line_time_s = 50e-6;
+  const SkyFrame rolling = renderer_.Render(scene, req);
+  StarTruth g, r;
+  for (const auto& t : global.stars) if (t.star_index == star->star_index) g = t;
+  for (const auto& t : rolling.stars) if (t.star_index == star->star_index) r = t;
+  // Row y opens y·line_time late: the star's rows see it where the rotation
+  // has taken it by then (the camera's own projection, off-axis terms included).
+  const Eigen::Vector3d u = scene.attitude.R_sensor_from_icrs() * catalog_.stars[star->star_index].u_icrs;
+  const double delay_s = g.centroid_y_px * 50e-6;
+  const Eigen::Vector3d u_late = Eigen::AngleAxisd(0.5 * kDeg * delay_s, Eigen::Vector3d::UnitY()) * u;
+  const Eigen::Vector2d shift = *camera_.PixelFromSensorDirection(u_late) - *camera_.PixelFromSensorDirection(u);
+  ASSERT_GT(shift.x(), 3.0);  // 0.5°/s over ~75 ms at row ~1500
+  // The rows of the stamp span ±3σ of delay around the centre row: second order, < 0.01 px.
+  EXPECT_NEAR(r.centroid_x_px - g.centroid_x_px, shift.x(), 0.01);
+  EXPECT_NEAR(r.centroid_y_px - g.centroid_y_px, shift.y(), 0.01);
+  EXPECT_NEAR(WindowSum(rolling.expected_star_e) / WindowSum(global.expected_star_e), 1.0, 1e-5);
+}
+
+TEST_F(SkyRendererTest, StampWindowsAreThePixelsOfTheWholeFrameWithEverything) {
+  SkyScene scene = scene_;
+  scene.rate_sensor_rad_per_s = {0.02 * kDeg, -0.03 * kDeg, 0.05 * kDeg};
+  scene.line_time_s = 20e-6;
+  scene.star_flux_scale = [](int i) { return i % 7 == 0 ? 0.0 : i % 5 == 0 ? 0.4 : 1.0; };
+  ExtraSource planet;
+  planet.u_icrs = scene.attitude.R_sensor_from_icrs().transpose() * camera_.SensorDirectionFromPixel({1200.3, 900.7});
+  planet.v_mag = 1.0;
+  scene.extra_sources.push_back(planet);
+  scene.pixel_hits.push_back({1210, 905, 3000.0});
+  RenderRequest req;
+  req.seed = 9;
+  req.trial = 4;
+  const SkyFrame whole = renderer_.Render(scene, req);
+  ASSERT_EQ(whole.extra_sources.size(), 1u);
+  EXPECT_NEAR(whole.extra_sources[0].x_px, 1200.3, 1e-6);
+  const std::vector<Window> windows = {{1180, 880, 48, 48}, {100, 200, 24, 24}, {1296, 972, 30, 20}};
+  const auto parts = renderer_.RenderWindows(scene, req, windows);
+  ASSERT_EQ(parts.size(), windows.size());
+  for (size_t k = 0; k < windows.size(); ++k) {
+    const Window& w = windows[k];
+    for (int y = 0; y < w.height_px; ++y)
+      for (int x = 0; x < w.width_px; ++x) {
+        ASSERT_EQ(parts[k].frame.dn.at(x, y), whole.frame.dn.at(x + w.x0_px, y + w.y0_px)) << k;
+        ASSERT_EQ(parts[k].expected_e.at(x, y), whole.expected_e.at(x + w.x0_px, y + w.y0_px)) << k;
+      }
+  }
+  // The hit pixel carries its electrons (the planet's light is also there).
+  EXPECT_GT(whole.expected_e.at(1210, 905) - whole.expected_star_e.at(1210, 905), 2999.0);
+  // A missing star has no light and is listed with flux scale 0.
+  for (const auto& t : whole.stars) {
+    if (t.star_index % 7 == 0) {
+      EXPECT_EQ(t.expected_e[1], 0.0);
+    }
+  }
+}
+
 TEST_F(SkyRendererTest, NoiseAroundAStarIsPoissonPlusRead) {
   // Over many frames, one pixel's DN has mean g μ + b and variance
   // g² (μ + σ_r²) + 1/12, μ the expected electrons (light + dark).

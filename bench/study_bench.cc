@@ -1,0 +1,74 @@
+// Studies and datasets at scale (docs/studies.md): full-frame dataset
+// generation (render + FITS + truth files, setup included) and centroid-study
+// trials in stamp mode, on 1 and 2 threads. Issue 10 asks for ≥ 1.8× on 2
+// threads for datasets.
+//
+//   build/bench/study_bench --benchmark_repetitions=3
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+#include "core/atomic_file.h"
+#include "scenarios/dataset.h"
+#include "scenarios/study.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace starsim::scenarios;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("starsim_bench_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// The default 5 MP camera and Seidel lens, robustness options on, 8 frames.
+constexpr const char* kDataset = R"(kind: dataset
+seed: 11
+frames: 8
+base: default
+formats: [fits, truth]
+sweep:
+  - {key: attitude, uniform_sphere: true}
+dataset:
+  false_stars: {planets: 1, hot_pixels: 20, cosmic_rays: 5}
+  missing_fraction: 0.02
+  magnitude_noise_mag: 0.05
+)";
+
+void BM_DatasetFullFrames(benchmark::State& state) {
+  const DatasetScenario ds = ParseDatasetScenario(kDataset, "bench dataset");
+  for (auto _ : state) {
+    RunControl c;
+    c.out_dir = FreshDir("dataset");
+    c.threads = static_cast<int>(state.range(0));
+    c.quiet = true;
+    RunDataset(ds, c);
+    fs::remove_all(c.out_dir);
+  }
+  state.SetItemsProcessed(state.iterations() * ds.base.trials);
+}
+BENCHMARK(BM_DatasetFullFrames)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+// scenarios/study-centroid.yaml cut to 400 trials (setup included: two PSF tables).
+void BM_CentroidStudyTrials(benchmark::State& state) {
+  std::string text = starsim::ReadFileToString(fs::path(STARSIM_SOURCE_DIR) / "scenarios" / "study-centroid.yaml");
+  text.replace(text.find("trials: 10000"), 13, "trials: 400");
+  const StudyScenario study = ParseStudyScenario(text, "study-centroid.yaml");
+  for (auto _ : state) {
+    RunControl c;
+    c.out_dir = FreshDir("study");
+    c.threads = static_cast<int>(state.range(0));
+    c.quiet = true;
+    RunStudy(study, c);
+    fs::remove_all(c.out_dir);
+  }
+  state.SetItemsProcessed(state.iterations() * study.base.trials);
+}
+BENCHMARK(BM_CentroidStudyTrials)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
