@@ -47,6 +47,7 @@ add_subdirectory(detector)
 add_subdirectory(sim)
 add_subdirectory(calib)
 add_subdirectory(scenarios)
+add_subdirectory(fuzz)  # libFuzzer targets, only with -DSTARSIM_FUZZ=ON (fuzz/CMakeLists.txt)
 
 if(STARSIM_BUILD_TESTS)
   enable_testing()

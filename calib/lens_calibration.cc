@@ -43,35 +43,6 @@ struct PupilMask {
   double norm = 0;
 };
 
-// Fraction of a pupil sample inside the aperture: exact away from edges, 4 × 4
-// sub-samples near them (as optics/seidel.cc).
-std::pair<double, double> Coverage(double obscuration, double px, double py, double hw, double vx, double vy) {
-  auto inside = [&](double x, double y, bool* in_disc) {
-    const double r2 = x * x + y * y;
-    *in_disc = r2 <= 1.0;
-    if (!*in_disc) return false;
-    if (r2 < obscuration * obscuration) return false;
-    const double ux = x + vx, uy = y + vy;
-    return ux * ux + uy * uy <= 1.0;
-  };
-  const double r = std::hypot(px, py), edge = 1.5 * hw, rv = std::hypot(px + vx, py + vy);
-  const bool near_edge = std::fabs(r - 1.0) < edge || (obscuration > 0 && std::fabs(r - obscuration) < edge) ||
-                         ((vx != 0 || vy != 0) && std::fabs(rv - 1.0) < edge);
-  if (!near_edge) {
-    bool disc;
-    const bool clear = inside(px, py, &disc);
-    return {clear ? 1.0 : 0.0, disc ? 1.0 : 0.0};
-  }
-  int n_clear = 0, n_disc = 0;
-  for (int b = 0; b < 4; ++b) {
-    for (int a = 0; a < 4; ++a) {
-      bool disc;
-      n_clear += inside(px + hw * (a - 1.5) / 2.0, py + hw * (b - 1.5) / 2.0, &disc) ? 1 : 0;
-      n_disc += disc ? 1 : 0;
-    }
-  }
-  return {n_clear / 16.0, n_disc / 16.0};
-}
 
 PupilMask MakeMask(const LensSurveyOptics& o, double h, double ct, double st, double wavelength_m, double dx_m) {
   const int n = o.grid_n;
@@ -86,7 +57,7 @@ PupilMask MakeMask(const LensSurveyOptics& o, double h, double ct, double st, do
     const double py = (j - centre) / radius;
     for (int i = centre - reach; i <= centre + reach; ++i) {
       const double px = (i - centre) / radius;
-      const auto [clear, disc] = Coverage(o.obscuration, px, py, hw, vx, vy);
+      const auto [clear, disc] = optics::PupilCoverage(o.obscuration, px, py, hw, vx, vy);
       norm += disc * disc;
       if (clear == 0.0) continue;
       m.index.push_back(j * n + i);

@@ -84,27 +84,21 @@ struct FftWorkspace {
   FftWorkspace& operator=(const FftWorkspace&) = delete;
 };
 
-struct PupilSample {
-  double clear;  // coverage by the open, unvignetted aperture
-  double disc;   // coverage by the full disc (the normalisation)
-};
+}  // namespace
 
-// Fraction of a pupil sample (centre px, py, half-width hw in normalised
-// pupil units) inside the aperture: exact away from edges, 4 × 4 sub-samples
-// near them.
-PupilSample Coverage(const SeidelLens& lens, double px, double py, double hw, double vx, double vy) {
+PupilSample PupilCoverage(double obscuration, double px, double py, double hw, double vx, double vy) {
   auto inside = [&](double x, double y, bool* in_disc) {
     const double r2 = x * x + y * y;
     *in_disc = r2 <= 1.0;
     if (!*in_disc) return false;
-    if (r2 < lens.obscuration * lens.obscuration) return false;
+    if (r2 < obscuration * obscuration) return false;
     const double ux = x + vx, uy = y + vy;  // the vignetting aperture, centred at −v
     return ux * ux + uy * uy <= 1.0;
   };
   const double r = std::hypot(px, py);
   const double edge = 1.5 * hw;
   const double rv = std::hypot(px + vx, py + vy);
-  const bool near_edge = std::fabs(r - 1.0) < edge || (lens.obscuration > 0 && std::fabs(r - lens.obscuration) < edge) ||
+  const bool near_edge = std::fabs(r - 1.0) < edge || (obscuration > 0 && std::fabs(r - obscuration) < edge) ||
                          ((vx != 0 || vy != 0) && std::fabs(rv - 1.0) < edge);
   if (!near_edge) {
     bool disc;
@@ -121,6 +115,8 @@ PupilSample Coverage(const SeidelLens& lens, double px, double py, double hw, do
   }
   return {n_clear / 16.0, n_disc / 16.0};
 }
+
+namespace {
 
 // The open pupil samples for one wavelength and field point: grid index,
 // amplitude and normalised coordinates; norm = n² Σ|P_disc|², which makes
@@ -149,7 +145,7 @@ PupilMask MakePupilMask(const SeidelLens& lens, double h, double cos_t, double s
     const double py = (j - centre) / radius;
     for (int i = centre - reach; i <= centre + reach; ++i) {
       const double px = (i - centre) / radius;
-      const PupilSample cov = Coverage(lens, px, py, hw, vx, vy);
+      const PupilSample cov = PupilCoverage(lens.obscuration, px, py, hw, vx, vy);
       norm += cov.disc * cov.disc;
       if (cov.clear == 0.0) continue;
       m.index.push_back(j * n + i);

@@ -87,6 +87,17 @@ struct PsfGrid {
 PsfGrid MonochromaticPsf(const SeidelLens& lens, double f_number, double h, double azimuth_rad,
                          double wavelength_m, int n, double dx_m, bool include_tilt);
 
+// Fraction of one pupil sample (centre px, py and half-width hw in
+// normalised pupil units) inside the aperture: the clear pupil (the central
+// obscuration out, clipped by the vignetting aperture centred at −(vx, vy))
+// and the full disc (the normalisation). Exact away from the edges, 4 × 4
+// sub-samples near them. MonochromaticPsf samples its pupil with it.
+struct PupilSample {
+  double clear;
+  double disc;
+};
+PupilSample PupilCoverage(double obscuration, double px, double py, double hw, double vx, double vy);
+
 // Adds W311 to a camera distortion as the equivalent Brown–Conrady k1
 // (k1 = 2 F# W311 / (f r_max³), r_max the normalised corner radius). Throws
 // InputError (key "psf.w311_um") with the thesis radial model, which is a

@@ -300,8 +300,8 @@ TrialRows RunCentroidTrial(const StudyScenario& study, PipelineCache& cache, int
     calib::CentroidEstimate est;
     try {
       est = calib::EstimateCentroid(calib::ExtractStamp(f.frame, px, py, stamp_options), centroid_options);
-    } catch (const InputError& e) {
-      est.ok = false;
+    } catch (const InputError&) {
+      est.ok = false;  // e.g. a window too close to the edge for the annulus: counted as not fitted
     }
     const sim::Star& star = pipe->catalog().stars[truth->star_index];
     const double dx = est.x_px - truth->centroid_x_px, dy = est.y_px - truth->centroid_y_px;
