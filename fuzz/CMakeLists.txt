@@ -39,6 +39,6 @@ starsim_add_fuzzer(sky_scenario
        ${SRC}/scenarios/detector_section.cc ${PROJECT_BINARY_DIR}/scenarios/embedded_scenarios.cc
        ${SRC}/sim/catalog.cc ${SRC}/sim/embedded_catalog.S ${SRC}/sim/attitude.cc ${SRC}/detector/bayer.cc
        ${SRC}/detector/detector_model.cc ${SRC}/detector/flicker_noise.cc ${SRC}/optics/seidel.cc
-       ${SRC}/optics/spectrum.cc ${SRC}/optics/camera.cc ${SRC}/optics/distortion.cc ${SRC}/core/errors.cc ${SRC}/core/atomic_file.cc ${SRC}/core/batch_random.cc
-       ${SRC}/core/random.cc ${SRC}/core/parallel.cc
+       ${SRC}/optics/spectrum.cc ${SRC}/optics/camera.cc ${SRC}/optics/distortion.cc ${SRC}/core/errors.cc
+       ${SRC}/core/atomic_file.cc ${SRC}/core/batch_random.cc ${SRC}/core/random.cc ${SRC}/core/parallel.cc
   DEPS yaml-cpp Eigen3::Eigen PkgConfig::FFTW3 PkgConfig::FFTW3F)

@@ -154,16 +154,24 @@ class Section {
     return Section(Get(key), Path(key), file_);
   }
 
+  static std::string Join(const std::vector<std::string>& names) {
+    std::string list;
+    for (const auto& a : names) list += (list.empty() ? "" : ", ") + a;
+    return list;
+  }
+
   // Throws for any key never read.
   void RejectUnknown(const std::vector<std::string>& allowed) const {
     if (!node_.IsDefined() || !node_.IsMap()) return;
     std::set<std::string> ok(allowed.begin(), allowed.end());
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) {
+        throw starsim::InputError(file_, path_.empty() ? "<top>" : path_, "a key must be a plain name, not a list or mapping",
+                                  "line " + std::to_string(kv.first.Mark().line + 1), "keys here: " + Join(allowed));
+      }
+      const std::string key = kv.first.Scalar();
       if (!ok.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw starsim::InputError(file_, Path(key), "unknown key", key, "keys here: " + list);
+        throw starsim::InputError(file_, Path(key), "unknown key", key, "keys here: " + Join(allowed));
       }
     }
   }
