@@ -36,40 +36,13 @@ std::mutex& PlannerMutex() {
   return m;
 }
 
-struct PupilMask {
-  int row_begin = 0, row_end = 0;
-  std::vector<int> index;
-  std::vector<float> amplitude, px, py;
-  double norm = 0;
-};
-
+using optics::PupilMask;
 
 PupilMask MakeMask(const LensSurveyOptics& o, double h, double ct, double st, double wavelength_m, double dx_m) {
-  const int n = o.grid_n;
-  const double radius = 0.5 * n * dx_m / (wavelength_m * o.f_number);
-  STARSIM_CHECK(radius < 0.5 * n - 2);
-  const double vx = o.vignetting * h * ct, vy = o.vignetting * h * st;
-  const int centre = n / 2, reach = static_cast<int>(std::ceil(radius)) + 1;
-  const double hw = 0.5 / radius;
-  PupilMask m;
-  double norm = 0;
-  for (int j = centre - reach; j <= centre + reach; ++j) {
-    const double py = (j - centre) / radius;
-    for (int i = centre - reach; i <= centre + reach; ++i) {
-      const double px = (i - centre) / radius;
-      const auto [clear, disc] = optics::PupilCoverage(o.obscuration, px, py, hw, vx, vy);
-      norm += disc * disc;
-      if (clear == 0.0) continue;
-      m.index.push_back(j * n + i);
-      m.amplitude.push_back(static_cast<float>(((i + j) % 2 ? -1.0 : 1.0) * clear));  // chief ray to n/2
-      m.px.push_back(static_cast<float>(px));
-      m.py.push_back(static_cast<float>(py));
-    }
-  }
-  m.norm = norm * n * n;
-  m.row_begin = m.index.empty() ? 0 : m.index.front() / n;
-  m.row_end = m.index.empty() ? 1 : m.index.back() / n + 1;
-  return m;
+  optics::SeidelLens lens;
+  lens.obscuration = o.obscuration;
+  lens.vignetting = o.vignetting;
+  return optics::MakePupilMask(lens, h, ct, st, wavelength_m, o.f_number, dx_m, o.grid_n);
 }
 
 // One thread's FFT buffer, plans and pupil masks (masks depend on the field

@@ -116,20 +116,6 @@ PupilSample PupilCoverage(double obscuration, double px, double py, double hw, d
   return {n_clear / 16.0, n_disc / 16.0};
 }
 
-namespace {
-
-// The open pupil samples for one wavelength and field point: grid index,
-// amplitude and normalised coordinates; norm = n² Σ|P_disc|², which makes
-// the unvignetted, unobscured PSF sum to 1 (Parseval).
-struct PupilMask {
-  int row_begin = 0, row_end = 0;  // rows holding open samples
-  std::vector<int> index;
-  std::vector<float> amplitude, px, py;
-  double norm = 0.0;
-};
-
-// Pupil axes are the detector axes (the forward FFT maps pupil x to image x);
-// (cos_t, sin_t) is the field's radial direction, for the vignetting.
 PupilMask MakePupilMask(const SeidelLens& lens, double h, double cos_t, double sin_t, double wavelength_m,
                         double f_number, double dx_m, int n) {
   // Pupil radius in samples: the image-plane sample dx = λ F# (n / diameter).
@@ -160,6 +146,8 @@ PupilMask MakePupilMask(const SeidelLens& lens, double h, double cos_t, double s
   m.row_end = m.index.empty() ? 1 : m.index.back() / n + 1;
   return m;
 }
+
+namespace {
 
 // Fills ws.pupil with P exp(i 2π W / λ) for a field point at height h whose
 // radial direction on the detector is (cos_t, sin_t).

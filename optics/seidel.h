@@ -98,6 +98,22 @@ struct PupilSample {
 };
 PupilSample PupilCoverage(double obscuration, double px, double py, double hw, double vx, double vy);
 
+// The open pupil samples for one wavelength and field point: grid index,
+// amplitude (with the (−1)^(i+j) that centres the chief ray) and normalised
+// coordinates; norm = n² Σ|P_disc|², which makes the unvignetted, unobscured
+// PSF sum to 1 (Parseval). Pupil axes are the detector axes; (cos_t, sin_t)
+// is the field's radial direction, for the vignetting. The pupil radius in
+// samples is n dx / (2 λ F#). Shared by MonochromaticPsf, the PSF table and
+// calib's lens-survey model.
+struct PupilMask {
+  int row_begin = 0, row_end = 0;  // rows holding open samples
+  std::vector<int> index;
+  std::vector<float> amplitude, px, py;
+  double norm = 0.0;
+};
+PupilMask MakePupilMask(const SeidelLens& lens, double h, double cos_t, double sin_t, double wavelength_m,
+                        double f_number, double dx_m, int n);
+
 // Adds W311 to a camera distortion as the equivalent Brown–Conrady k1
 // (k1 = 2 F# W311 / (f r_max³), r_max the normalised corner radius). Throws
 // InputError (key "psf.w311_um") with the thesis radial model, which is a
