@@ -11,13 +11,24 @@ target_compile_options(starsim_warnings INTERFACE
 if(STARSIM_WERROR)
   target_compile_options(starsim_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
 endif()
+# The sanitizer build (scripts/sanitize.sh, run by .ci/run). Only starsim's
+# own code is instrumented; the Debian libraries (static Ceres included) are
+# not. EIGEN_MALLOC_ALREADY_ALIGNED=1 keeps Eigen on plain malloc, the
+# allocator the packaged Ceres was built with: under ASan Eigen would
+# otherwise switch to its handmade aligned malloc, and a Ceres free() of such
+# a block is reported (an artefact of mixing builds, not a bug).
+set(STARSIM_TEST_ENVIRONMENT "")
 if(STARSIM_ENABLE_ASAN)
   target_compile_options(starsim_warnings INTERFACE -fsanitize=address -fno-omit-frame-pointer)
+  target_compile_definitions(starsim_warnings INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   target_link_options(starsim_warnings INTERFACE -fsanitize=address)
+  list(APPEND STARSIM_TEST_ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1"
+       "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
 endif()
 if(STARSIM_ENABLE_UBSAN)
   target_compile_options(starsim_warnings INTERFACE -fsanitize=undefined -fno-sanitize-recover=all)
   target_link_options(starsim_warnings INTERFACE -fsanitize=undefined)
+  list(APPEND STARSIM_TEST_ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
 # starsim_add_library(NAME SRCS ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
@@ -43,5 +54,5 @@ function(starsim_add_test name)
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main starsim_warnings)
   add_test(NAME ${folder}/${name} COMMAND ${target})
   set_tests_properties(${folder}/${name} PROPERTIES LABELS ${ARG_LABEL}
-    ENVIRONMENT "STARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};STARSIM_BINARY=$<TARGET_FILE:starsim>")
+    ENVIRONMENT "STARSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR};STARSIM_BINARY=$<TARGET_FILE:starsim>;${STARSIM_TEST_ENVIRONMENT}")
 endfunction()

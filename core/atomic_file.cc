@@ -44,6 +44,13 @@ void WriteTextAtomically(const fs::path& path, std::string_view text) {
 }
 
 std::string ReadFileToString(const fs::path& path) {
+  // A directory would read as empty text, a device (/dev/zero) forever; pipes
+  // (a shell's <(...)) are fine.
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!ec && (fs::is_directory(st) || fs::is_character_file(st) || fs::is_block_file(st))) {
+    throw InputError(path.string(), "", "not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "", std::string("cannot open file: ") + std::strerror(errno));
   std::ostringstream os;

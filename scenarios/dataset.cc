@@ -240,6 +240,37 @@ StudyOutcome RunDataset(const DatasetScenario& ds, const RunControl& control) {
   return outcome;
 }
 
+nlohmann::json ReadDatasetRecord(const fs::path& path, int64_t frame) {
+  nlohmann::json rec;
+  try {
+    rec = nlohmann::json::parse(ReadFileToString(path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string(), "", "damaged dataset record: not JSON", "byte " + std::to_string(e.byte),
+                     "the record starsim wrote (delete it and --resume to redo the frame)");
+  }
+  const auto bad = [&](const char* key, const char* problem) {
+    throw InputError(path.string(), key, std::string("damaged dataset record: ") + problem, "",
+                     "the record starsim wrote (delete it and --resume to redo the frame)");
+  };
+  if (!rec.is_object()) bad("<top>", "not an object");
+  if (!rec.contains("frame") || !rec["frame"].is_number_integer() || rec["frame"].get<int64_t>() != frame) {
+    bad("frame", "missing or not this frame's number");
+  }
+  if (!rec.contains("files") || !rec["files"].is_array()) bad("files", "missing or not a list");
+  for (const auto& f : rec["files"]) {
+    if (!f.is_string()) bad("files", "a file name is not a string");
+  }
+  const char* att = "boresight_ra_dec_roll_deg";
+  if (!rec.contains(att) || !rec[att].is_array() || rec[att].size() != 3) bad(att, "missing or not 3 numbers");
+  for (const auto& v : rec[att]) {
+    if (!v.is_number()) bad(att, "missing or not 3 numbers");
+  }
+  if (!rec.contains("stars_on_detector") || !rec["stars_on_detector"].is_number_unsigned()) {
+    bad("stars_on_detector", "missing or not a count");
+  }
+  return rec;
+}
+
 void FinalizeDataset(const DatasetScenario& ds, const std::vector<fs::path>& dirs, const fs::path& out_dir) {
   const StudyBase& b = ds.base;
   nlohmann::json frames = nlohmann::json::array();
@@ -248,14 +279,14 @@ void FinalizeDataset(const DatasetScenario& ds, const std::vector<fs::path>& dir
   for (int64_t t = 0; t < b.trials; ++t) {
     const std::string name = RecordName(t).string();
     const fs::path dir = FindRecord(dirs, name, "frame " + std::to_string(t));
-    nlohmann::json rec = nlohmann::json::parse(ReadFileToString(dir / "records" / name));
+    nlohmann::json rec = ReadDatasetRecord(dir / "records" / name, t);
     const std::string rel = (fs::relative(dir, out_dir) / "frames").lexically_normal().generic_string();
     for (auto& file : rec["files"]) file = rel + "/" + file.get<std::string>();
     const auto& att = rec["boresight_ra_dec_roll_deg"];
     char line[512];
     std::snprintf(line, sizeof line, "%lld,%s,%s.fits,%s_stars.csv,%s_truth.json,%.9f,%.9f,%.9f,%lld\n", static_cast<long long>(t),
                   rel.c_str(), Stem(t).c_str(), Stem(t).c_str(), Stem(t).c_str(), att[0].get<double>(), att[1].get<double>(),
-                  att[2].get<double>(), static_cast<long long>(rec["stars_on_detector"].get<int64_t>()));
+                  att[2].get<double>(), static_cast<long long>(rec["stars_on_detector"].get<uint64_t>()));
     index += line;
     frames.push_back(std::move(rec));
   }

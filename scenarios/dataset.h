@@ -22,6 +22,8 @@
 #include <filesystem>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "scenarios/study.h"
 
 namespace starsim::scenarios {
@@ -51,6 +53,12 @@ DatasetScenario ParseDatasetScenario(const std::string& yaml_text, const std::st
 StudyOutcome RunDataset(const DatasetScenario& dataset, const RunControl& control);
 void FinalizeDataset(const DatasetScenario& dataset, const std::vector<std::filesystem::path>& dirs,
                      const std::filesystem::path& out_dir);
+
+// One frame's completion record (<out>/records/frame_NNNNNNNN.json) as
+// RunDataset writes it: frame (= `frame`), files (names), the boresight
+// [ra, dec, roll] in degrees and stars_on_detector. InputError naming the
+// file and field for anything else.
+nlohmann::json ReadDatasetRecord(const std::filesystem::path& path, int64_t frame);
 
 // The robustness changes of one frame applied to its scene (exposed for tests).
 struct FrameRobustness {

@@ -260,6 +260,7 @@ LabScenario ParseOnto(LabScenario sc, const std::string& yaml_text, const std::s
   } catch (const YAML::Exception& e) {
     throw InputError(source_name, "<yaml>", std::string("malformed YAML: ") + e.what());
   }
+  RejectDuplicateKeys(root, source_name);
   sc.source_name = source_name;
   Section top(root, "", sc.source_name);
   sc.seed = static_cast<uint64_t>(top.Integer("seed", static_cast<int64_t>(sc.seed), 0, INT64_MAX));

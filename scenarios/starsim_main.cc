@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every other command-line error is bad
+    // input, exit 2 like any other (CLI11's own codes are 105-114).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (const auto& c : commands) {

@@ -374,21 +374,44 @@ StudyOutcome RunStudy(const StudyScenario& study, const RunControl& control) {
   return outcome;
 }
 
+StudyJsonContents ReadStudyJson(const fs::path& path) {
+  StudyJsonContents c;
+  c.text = ReadFileToString(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(c.text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string(), "", "damaged study.json: not JSON", "byte " + std::to_string(e.byte),
+                     "the study.json starsim wrote");
+  }
+  const auto field = [&](const char* key) {
+    if (!j.is_object() || !j.contains(key) || !j[key].is_string()) {
+      throw InputError(path.string(), key, "damaged study.json: missing or not a string", "", "the study.json starsim wrote");
+    }
+    return j[key].get<std::string>();
+  };
+  c.kind = field("kind");
+  c.scenario_text = field("scenario_text");
+  if (c.kind != "study" && c.kind != "dataset") {
+    throw InputError(path.string(), "kind", "damaged study.json: unknown kind", c.kind, "study, dataset");
+  }
+  return c;
+}
+
 void MergeShards(const std::vector<fs::path>& dirs, const fs::path& out_dir) {
   if (dirs.empty()) throw InputError("command line", "SHARD_DIR", "no shard directories given", "", "one or more directories");
-  std::string first;
+  std::optional<StudyJsonContents> study;
   for (const fs::path& d : dirs) {
     const fs::path p = d / "study.json";
     if (!fs::exists(p)) throw InputError(p.string(), "study.json", "not a study or dataset output directory", "missing", "a directory written by starsim run --shard");
-    const std::string text = ReadFileToString(p);
-    if (first.empty()) {
-      first = text;
-    } else if (text != first) {
-      throw InputError(p.string(), FirstDifference(text, first), "the shards are of different studies or software versions",
+    if (!study) {
+      study = ReadStudyJson(p);
+    } else if (const std::string text = ReadFileToString(p); text != study->text) {
+      throw InputError(p.string(), FirstDifference(text, study->text), "the shards are of different studies or software versions",
                        "differs from " + (dirs[0] / "study.json").string(), "shards of one study file, run by one starsim version");
     }
   }
-  const nlohmann::json j = nlohmann::json::parse(first);
+  const std::string& first = study->text;
   const std::string source = (dirs[0] / "study.json").string();
   EnsureWritableDirectory(out_dir);
   const fs::path out_json = out_dir / "study.json";
@@ -396,10 +419,10 @@ void MergeShards(const std::vector<fs::path>& dirs, const fs::path& out_dir) {
     throw InputError(out_json.string(), "study.json", "the output directory holds another study: nothing was overwritten", "differs",
                      "an empty directory or one of the shards");
   }
-  if (j["kind"] == "study") {
-    FinalizeStudy(ParseStudyScenario(j["scenario_text"].get<std::string>(), source), dirs, out_dir);
+  if (study->kind == "study") {
+    FinalizeStudy(ParseStudyScenario(study->scenario_text, source), dirs, out_dir);
   } else {
-    FinalizeDataset(ParseDatasetScenario(j["scenario_text"].get<std::string>(), source), dirs, out_dir);
+    FinalizeDataset(ParseDatasetScenario(study->scenario_text, source), dirs, out_dir);
   }
   if (!fs::exists(out_json)) WriteTextAtomically(out_json, first);
 }

@@ -72,6 +72,14 @@ StudyOutcome RunStudy(const StudyScenario& study, const RunControl& control);
 // The exact text of <out>/study.json for a study or dataset.
 std::string StudyJson(const std::string& kind, const StudyBase& base, const std::string& canonical_text);
 
+// <dir>/study.json as StudyJson wrote it: its exact text, kind ("study" or
+// "dataset") and scenario text. InputError naming the file for anything else
+// (not JSON, a field missing or of the wrong type).
+struct StudyJsonContents {
+  std::string text, kind, scenario_text;
+};
+StudyJsonContents ReadStudyJson(const std::filesystem::path& path);
+
 // Combines the records of shard directories into out_dir (study or dataset):
 // every directory must hold the same study (same hash and software version),
 // and every block must be present (a block in several must be identical).

@@ -59,7 +59,63 @@ struct Stats {
   double N() const { return static_cast<double>(ok); }
 };
 
+// The numbers of a CSV row, or nothing if a cell is not one whole number.
+std::optional<std::vector<double>> StrictFields(const std::string& line) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (true) {
+    const size_t end = std::min(line.find(',', start), line.size());
+    const std::string cell = line.substr(start, end - start);
+    char* stop = nullptr;
+    const double v = std::strtod(cell.c_str(), &stop);
+    if (cell.empty() || stop != cell.c_str() + cell.size()) return std::nullopt;
+    out.push_back(v);
+    if (end == line.size()) return out;
+    start = end + 1;
+  }
+}
+
+[[noreturn]] void DamagedRecord(const fs::path& path, int line, const std::string& problem, const std::string& text) {
+  throw InputError(path.string(), "line " + std::to_string(line), "damaged study record: " + problem,
+                   text.substr(0, 80), "the rows starsim wrote (delete the block's files and --resume to redo it)");
+}
+
+bool IsWhole(double v, double lo, double hi) { return v == std::floor(v) && v >= lo && v < hi; }
+
 }  // namespace
+
+void CheckBlockRecords(const fs::path& trials_path, const std::string& trials, const fs::path& stars_path,
+                       const std::string& stars, int64_t first, int64_t last, int configs) {
+  const auto lo = static_cast<double>(first), hi = static_cast<double>(last);
+  std::stringstream ts(trials);
+  std::string line;
+  int64_t t = first;
+  for (int n = 1; std::getline(ts, line); ++n, ++t) {
+    const size_t comma = line.find(',');
+    const auto f = StrictFields(line.substr(0, comma));
+    if (comma == std::string::npos || !f || (*f)[0] != static_cast<double>(t)) {
+      DamagedRecord(trials_path, n, "expected the row of trial " + std::to_string(t), line);
+    }
+  }
+  if (t != last || (!trials.empty() && trials.back() != '\n')) {
+    DamagedRecord(trials_path, static_cast<int>(t - first), "expected " + std::to_string(last - first) + " whole rows", "");
+  }
+  std::stringstream ss(stars);
+  for (int n = 1; std::getline(ss, line); ++n) {
+    const auto f = StrictFields(line);
+    if (!f || f->size() != 15) DamagedRecord(stars_path, n, "expected 15 numbers", line);
+    const std::vector<double>& v = *f;
+    if (!IsWhole(v[0], lo, hi)) DamagedRecord(stars_path, n, "trial outside the block", line);
+    if (!IsWhole(v[1], 0, configs)) DamagedRecord(stars_path, n, "configuration out of range", line);
+    if (v[14] != 0.0 && v[14] != 1.0) DamagedRecord(stars_path, n, "ok must be 0 or 1", line);
+    if (v[14] == 1.0) {
+      for (int k = 10; k < 14; ++k) {
+        if (!std::isfinite(v[k]) || (k >= 12 && v[k] < 0)) DamagedRecord(stars_path, n, "a fitted star needs finite errors", line);
+      }
+    }
+  }
+  if (!stars.empty() && stars.back() != '\n') DamagedRecord(stars_path, 0, "the last row is cut short", "");
+}
 
 fs::path FindRecord(const std::vector<fs::path>& dirs, const std::string& name, const std::string& what) {
   std::optional<fs::path> found;
@@ -93,8 +149,12 @@ void FinalizeStudy(const StudyScenario& study, const std::vector<fs::path>& dirs
     const int64_t first = k * b.block_trials, last = std::min(b.trials, first + b.block_trials);
     const fs::path dir = FindRecord(dirs, std::string(name) + "trials.csv",
                                     "block " + std::to_string(k) + " (trials " + std::to_string(first) + " to " + std::to_string(last - 1) + ")");
-    trials += ReadFileToString(dir / "records" / (std::string(name) + "trials.csv"));
-    stars += ReadFileToString(dir / "records" / (std::string(name) + "stars.csv"));
+    const fs::path trials_path = dir / "records" / (std::string(name) + "trials.csv");
+    const fs::path stars_path = dir / "records" / (std::string(name) + "stars.csv");
+    const std::string trial_rows = ReadFileToString(trials_path), star_rows = ReadFileToString(stars_path);
+    CheckBlockRecords(trials_path, trial_rows, stars_path, star_rows, first, last, b.configs);
+    trials += trial_rows;
+    stars += star_rows;
   }
   EnsureWritableDirectory(out_dir);
   WriteTextAtomically(out_dir / "trials.csv", trials);
@@ -155,11 +215,11 @@ void FinalizeStudy(const StudyScenario& study, const std::vector<fs::path>& dirs
   }
   // Radial-error histogram over every star.
   if (!all.r.empty()) {
-    const double top = Quantile(all.r, 0.99);
+    const double top = std::max(Quantile(all.r, 0.99), 1e-300);  // all zero: one bin
     const int bins = 40;
     plot::Series h{"all stars", {}, {}, plot::Style::kLinePoints};
     std::vector<double> count(bins, 0.0);
-    for (double r : all.r) count[std::min(bins - 1, static_cast<int>(r / top * bins))] += 1.0;
+    for (double r : all.r) count[static_cast<size_t>(std::min(r / top * bins, bins - 1.0))] += 1.0;
     for (int k = 0; k < bins; ++k) h.x.push_back((k + 0.5) * top / bins), h.y.push_back(count[k]);
     plot::Figure hist("Radial centroid error", "|error| (px)", "stars");
     hist.series.push_back(h);

@@ -19,6 +19,15 @@ namespace starsim::scenarios {
 void FinalizeStudy(const StudyScenario& study, const std::vector<std::filesystem::path>& dirs,
                    const std::filesystem::path& out_dir);
 
+// Checks one block's records as RunStudy writes them: trials.csv has one row
+// per trial of [first, last), in order; stars.csv has 15 numbers a row, the
+// trial in the block, the configuration below `configs`, ok 0 or 1 and
+// finite errors where ok. Anything else (a damaged, foreign or hand-edited
+// record) is an InputError naming the file and line, never a silent statistic.
+void CheckBlockRecords(const std::filesystem::path& trials_path, const std::string& trials,
+                       const std::filesystem::path& stars_path, const std::string& stars, int64_t first,
+                       int64_t last, int configs);
+
 // The directory of `dirs` holding a block's completion record, checking that
 // copies in several directories are byte-identical; InputError if none.
 std::filesystem::path FindRecord(const std::vector<std::filesystem::path>& dirs, const std::string& name,

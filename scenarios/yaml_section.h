@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,42 @@
 
 namespace starsim::scenarios {
 
+namespace detail {
+// Walks every mapping under node; visited holds the text position of each
+// collection seen, so an alias is walked once (no exponential "billion
+// laughs" walk).
+inline void RejectDuplicateKeys(const YAML::Node& node, const std::string& path, const std::string& source_name,
+                                std::set<std::pair<int, int>>* visited) {
+  if (!node.IsMap() && !node.IsSequence()) return;
+  if (!visited->insert({node.Mark().pos, static_cast<int>(node.Type())}).second) return;
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      RejectDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source_name, visited);
+    }
+    return;
+  }
+  std::set<std::string> keys;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) continue;  // Section::RejectUnknown names it
+    const std::string key = path.empty() ? kv.first.Scalar() : path + "." + kv.first.Scalar();
+    if (!keys.insert(kv.first.Scalar()).second) {
+      throw starsim::InputError(source_name, key, "duplicate key", "line " + std::to_string(kv.first.Mark().line + 1),
+                                "each key once per mapping (YAML 1.2)");
+    }
+    RejectDuplicateKeys(kv.second, key, source_name, visited);
+  }
+}
+}  // namespace detail
+
+// yaml-cpp keeps both entries of a repeated key and reads the first; YAML
+// requires keys to be unique, and a silently ignored value is a lost setting.
+inline void RejectDuplicateKeys(const YAML::Node& root, const std::string& source_name) {
+  std::set<std::pair<int, int>> visited;
+  detail::RejectDuplicateKeys(root, "", source_name, &visited);
+}
+
 // Parses scenario text; a syntax error names the source and its line, and an
-// empty document is rejected.
+// empty document and a repeated key are rejected.
 inline YAML::Node LoadScenarioYaml(const std::string& yaml_text, const std::string& source_name) {
   YAML::Node root;
   try {
@@ -27,6 +62,7 @@ inline YAML::Node LoadScenarioYaml(const std::string& yaml_text, const std::stri
     throw starsim::InputError(source_name, "line " + std::to_string(e.mark.line + 1), "malformed YAML: " + e.msg);
   }
   if (!root || root.IsNull()) throw starsim::InputError(source_name, "<top>", "empty scenario");
+  RejectDuplicateKeys(root, source_name);
   return root;
 }
 

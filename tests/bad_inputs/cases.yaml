@@ -5,7 +5,7 @@
 # {dir} is a fresh temporary directory, {src} the source tree. Every case must also leave {dir}
 # exactly as the setup left it: no new or changed file, no *.tmp-* file, new directories empty.
 # known_bug: the case documents a bug (the status/stderr it should give) and is skipped.
-# Exit statuses: 2 = InputError; 105-114 = CLI11's own parse errors.
+# Exit status 2: every bad input, an InputError or a command-line error CLI11 reports.
 - name: scenario_exposure_negative
   args: render {file} -o {dir}/out
   file: |
@@ -1455,8 +1455,7 @@
     output: {prefix: frame, formats: [fits]}
     seed: 2
   status: 2
-  stderr: '{dir}/input.yaml: seed: duplicate key'
-  known_bug: 'a mapping with two seed: keys is accepted silently (exit 0, frames written with one of the two values); YAML 1.2 requires unique keys and yaml-cpp does not check'
+  stderr: '{dir}/input.yaml: seed: duplicate key (got line 10; accepted: each key once per mapping (YAML 1.2))'
 - name: scenario_missing_file
   args: render {dir}/missing.yaml -o {dir}/out
   status: 2
@@ -1465,7 +1464,6 @@
   args: render {dir} -o {dir}/out
   status: 2
   stderr: '{dir}: not a regular file'
-  known_bug: 'a directory given as the scenario reads as empty text, so the error says ''<top>: empty scenario'' instead of naming the real problem'
 - name: run_missing_file
   args: run {dir}/missing.yaml -o {dir}/out
   status: 2
@@ -2074,7 +2072,7 @@
     psf: {model: gaussian, sigma_px: 1.0}
     detector: {bayer: GRBG, adc_bits: 12}
     output: {prefix: frame, formats: [fits]}
-  status: 105
+  status: 2
   stderr: 'kind: bright not in {dark,flat}'
 - name: frames_zero_count
   args: frames dark {file} --count 0 -o {dir}/out
@@ -2680,11 +2678,11 @@
   stderr: 'command line: --adc-bits: out of range (got 20; accepted: [1, 16])'
 - name: cli_unknown_command
   args: paint {dir}
-  status: 109
+  status: 2
   stderr: 'The following arguments were not expected: {dir} paint'
 - name: cli_unknown_option
   args: render --colour red -o {dir}/out
-  status: 109
+  status: 2
   stderr: 'The following argument was not expected: --colour'
 - name: cli_seed_not_a_number
   args: render {file} --seed ten -o {dir}/out
@@ -2698,7 +2696,7 @@
     psf: {model: gaussian, sigma_px: 1.0}
     detector: {bayer: GRBG, adc_bits: 12}
     output: {prefix: frame, formats: [fits]}
-  status: 104
+  status: 2
   stderr: 'Could not convert: --seed = ten'
 - name: cli_seed_negative
   args: render {file} --seed -4 -o {dir}/out
@@ -2796,11 +2794,11 @@
     psf: {model: gaussian, sigma_px: 1.0}
     detector: {bayer: GRBG, adc_bits: 12}
     output: {prefix: frame, formats: [fits]}
-  status: 114
+  status: 2
   stderr: '--output: 1 required TEXT missing'
 - name: cli_run_missing_scenario
   args: run -o {dir}/out
-  status: 106
+  status: 2
   stderr: scenario is required
 - name: cli_output_is_a_file
   args: render {file} -o {dir}/blocker
@@ -2873,7 +2871,7 @@
   stderr: '{dir}/none: --frames: not a directory (got {dir}/none; accepted: a directory of FITS frames)'
 - name: calibrate_lens_no_frames_option
   args: calibrate lens -o {dir}/out
-  status: 106
+  status: 2
   stderr: --frames is required
 - name: merge_mismatched_studies
   args: merge {dir}/a {dir}/b -o {dir}/out
@@ -3167,3 +3165,129 @@
     [1]: 3
   status: 2
   stderr: '{dir}/input.yaml: '
+- name: scenario_duplicate_nested_key
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, width_px: 64}
+  status: 2
+  stderr: '{dir}/input.yaml: camera.width_px: duplicate key (got line 2; accepted: each key once per mapping (YAML 1.2))'
+- name: scenario_duplicate_key_in_list
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    output:
+      formats: [fits]
+    catalog:
+      source: embedded
+      mag_limit: 6
+      mag_limit: 7
+  status: 2
+  stderr: '{dir}/input.yaml: catalog.mag_limit: duplicate key (got line 7; accepted: each key once per mapping (YAML 1.2))'
+- name: lab_duplicate_key
+  args: lab render {file} -o {dir}/out
+  file: |
+    seed: 1
+    frames: 1
+    seed: 2
+  status: 2
+  stderr: '{dir}/input.yaml: seed: duplicate key (got line 3; accepted: each key once per mapping (YAML 1.2))'
+- name: study_duplicate_key_in_sweep
+  args: run {file} -o {dir}/out
+  file: |
+    kind: study
+    trials: 4
+    base: default
+    sweep:
+      - {key: exposure_s, uniform: [0.5, 1.0], key: psf.w020_um}
+  status: 2
+  stderr: '{dir}/input.yaml: sweep[0].key: duplicate key (got line 5; accepted: each key once per mapping (YAML 1.2))'
+- name: scenario_is_a_device
+  args: render /dev/zero -o {dir}/out
+  status: 2
+  stderr: '/dev/zero: not a regular file'
+- name: study_base_is_a_device
+  args: run {file} -o {dir}/out
+  file: |
+    kind: study
+    trials: 4
+    base: /dev/zero
+  status: 2
+  stderr: '/dev/zero: not a regular file'
+- name: merge_study_json_not_json
+  args: merge {dir}/a -o {dir}/out
+  setup: 'mkdir -p {dir}/a && printf ''kind: study'' > {dir}/a/study.json'
+  status: 2
+  stderr: '{dir}/a/study.json: damaged study.json: not JSON (got byte 1; accepted: the study.json starsim wrote)'
+- name: merge_study_json_missing_field
+  args: merge {dir}/a -o {dir}/out
+  setup: 'mkdir -p {dir}/a && printf ''{"kind": "study", "scenario_text": 7}'' > {dir}/a/study.json'
+  status: 2
+  stderr: '{dir}/a/study.json: scenario_text: damaged study.json: missing or not a string (accepted: the study.json starsim wrote)'
+- name: merge_study_json_unknown_kind
+  args: merge {dir}/a -o {dir}/out
+  setup: 'mkdir -p {dir}/a && printf ''{"kind": "survey", "scenario_text": ""}'' > {dir}/a/study.json'
+  status: 2
+  stderr: '{dir}/a/study.json: kind: damaged study.json: unknown kind (got survey; accepted: study, dataset)'
+- name: merge_damaged_stars_record
+  args: merge {dir}/a -o {dir}/out
+  file: &small_study |
+    kind: study
+    seed: 3
+    trials: 4
+    block_trials: 2
+    base:
+      kind: sky
+      catalog: {mag_limit: 6.0}
+      camera: {width_px: 640, height_px: 480}
+      psf: {model: gaussian, sigma_px: 1.2}
+    sweep:
+      - {key: attitude, uniform_sphere: true}
+    measure: {mag_limit: 6.0}
+  setup: 'cd {dir} && {bin} run {file} -o a --shard 0/1 >/dev/null 2>&1 && printf ''0,0,1,2\n'' > a/records/block_00000001.stars.csv'
+  status: 2
+  stderr: '{dir}/a/records/block_00000001.stars.csv: line 1: damaged study record: expected 15 numbers (got 0,0,1,2; accepted: the rows starsim wrote (delete the block''s files and --resume to redo it))'
+- name: merge_stars_record_trial_outside_block
+  args: merge {dir}/a -o {dir}/out
+  file: *small_study
+  setup: 'cd {dir} && {bin} run {file} -o a --shard 0/1 >/dev/null 2>&1 && printf ''0,0,1,2,3,4,5,6,7,8,9,10,11,12,1\n'' > a/records/block_00000001.stars.csv'
+  status: 2
+  stderr: '{dir}/a/records/block_00000001.stars.csv: line 1: damaged study record: trial outside the block (got 0,0,1,2,3,4,5,6,7,8,9,10,11,12,1;'
+- name: merge_trials_record_cut_short
+  args: merge {dir}/a -o {dir}/out
+  file: *small_study
+  setup: 'cd {dir} && {bin} run {file} -o a --shard 0/1 >/dev/null 2>&1 && head -n 1 a/records/block_00000000.trials.csv > t && mv t a/records/block_00000000.trials.csv'
+  status: 2
+  stderr: '{dir}/a/records/block_00000000.trials.csv: line 1: damaged study record: expected 2 whole rows'
+- name: merge_damaged_dataset_record
+  args: merge {dir}/a -o {dir}/out
+  file: |
+    kind: dataset
+    seed: 3
+    frames: 2
+    block_trials: 1
+    base:
+      kind: sky
+      catalog: {mag_limit: 5.0}
+      camera: {width_px: 64, height_px: 48}
+      psf: {model: gaussian, sigma_px: 1.2}
+    formats: [truth]
+  setup: 'cd {dir} && {bin} run {file} -o a >/dev/null 2>&1 && printf ''{"frame": 1}'' > a/records/frame_00000001.json'
+  status: 2
+  stderr: '{dir}/a/records/frame_00000001.json: files: damaged dataset record: missing or not a list (accepted: the record starsim wrote (delete it and --resume to redo the frame))'
+- name: merge_dataset_record_not_json
+  args: merge {dir}/a -o {dir}/out
+  file: |
+    kind: dataset
+    seed: 3
+    frames: 2
+    block_trials: 1
+    base:
+      kind: sky
+      catalog: {mag_limit: 5.0}
+      camera: {width_px: 64, height_px: 48}
+      psf: {model: gaussian, sigma_px: 1.2}
+    formats: [truth]
+  setup: 'cd {dir} && {bin} run {file} -o a >/dev/null 2>&1 && printf ''{"frame": 0,'' > a/records/frame_00000000.json'
+  status: 2
+  stderr: '{dir}/a/records/frame_00000000.json: damaged dataset record: not JSON (got byte 13;'

@@ -4,5 +4,6 @@
 foreach(name solve_field source_extractor wcs_astropy)
   add_test(NAME peer/${name}
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.py $<TARGET_FILE:starsim>)
-  set_tests_properties(peer/${name} PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set_tests_properties(peer/${name} PROPERTIES LABELS peer SKIP_RETURN_CODE 77 TIMEOUT 600
+    ENVIRONMENT "${STARSIM_TEST_ENVIRONMENT}")
 endforeach()
