@@ -18,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <string_view>
@@ -253,6 +254,105 @@ Imf::Slice SliceFor(Imf::PixelType type, T* data, int width, int x0, int y0) {
   return Imf::Slice(type, base, sizeof(T), sizeof(T) * static_cast<size_t>(width));
 }
 
+
+// OpenEXR 3.1 trusts the header: a string attribute claiming 2 GB is
+// allocated and zero-filled before the read fails, and a channel list or a
+// fixed-size value that disagrees with its declared size leaves the stream
+// misaligned, so the next "size" is garbage (both found by fuzz/fuzz_exr).
+// This walks the single-part header (magic, version flags, then name\0
+// type\0 int32-size value, up to an empty name) before OpenEXR sees it and
+// refuses a size beyond the end of the file or one its type cannot have.
+int32_t LittleEndian32(const unsigned char* b) {
+  return static_cast<int32_t>(uint32_t{b[0]} | uint32_t{b[1]} << 8 | uint32_t{b[2]} << 16 | uint32_t{b[3]} << 24);
+}
+
+// The byte size of the fixed-size attribute types of OpenEXR 3.1; 0 = variable.
+int FixedAttributeSize(const std::string& type) {
+  static const std::map<std::string, int> sizes = {
+      {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"deepImageState", 1},
+      {"double", 8}, {"envmap", 1}, {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1},
+      {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128}, {"rational", 8}, {"tiledesc", 9},
+      {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24}};
+  const auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+// Whether a variable-size value fills exactly its declared bytes the way
+// OpenEXR reads it (types OpenEXR reads by size, e.g. string, always do).
+bool ValueFillsItsSize(const std::string& type, const std::string& v, size_t max_name) {
+  const auto* b = reinterpret_cast<const unsigned char*>(v.data());
+  if (type == "chlist") {  // {name\0, int32 type, u8 linear, 3 reserved, int32 xs, ys}..., \0
+    size_t i = 0;
+    while (i < v.size() && v[i] != '\0') {
+      const size_t nul = v.find('\0', i);
+      if (nul == std::string::npos || nul - i > max_name) return false;
+      i = nul + 1 + 16;
+      if (i > v.size()) return false;
+    }
+    return i + 1 == v.size();
+  }
+  if (type == "preview") {  // int32 width, height, then width x height RGBA bytes
+    if (v.size() < 8) return false;
+    const int64_t w = static_cast<uint32_t>(LittleEndian32(b)), h = static_cast<uint32_t>(LittleEndian32(b + 4));
+    return 8 + 4 * w * h == static_cast<int64_t>(v.size());
+  }
+  return true;
+}
+
+void CheckExrHeader(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "", std::string("cannot open file: ") + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<int64_t>(in.tellg());
+  in.seekg(0);
+  auto read_i32 = [&](const char* what) {
+    unsigned char b[4];
+    if (!in.read(reinterpret_cast<char*>(b), 4)) throw InputError(file, what, "truncated OpenEXR header");
+    return LittleEndian32(b);
+  };
+  if (read_i32("magic") != 20000630) throw InputError(file, "", "not an OpenEXR file (no magic number)");
+  const auto version = static_cast<uint32_t>(read_i32("version"));
+  if (version & (0x800u | 0x1000u)) {
+    throw InputError(file, "version", "deep or multi-part OpenEXR file", "flags " + std::to_string(version >> 8),
+                     "a single-part scanline or tiled image");
+  }
+  const size_t max_name = (version & 0x400u) ? 255 : 31;
+  auto read_name = [&](const char* what) {
+    std::string name;
+    for (char c; in.get(c) && c != '\0';) {
+      if (name.size() == max_name) throw InputError(file, what, "corrupt OpenEXR header: name too long", name.substr(0, 40) + "...");
+      name.push_back(c);
+    }
+    if (!in) throw InputError(file, what, "truncated OpenEXR header");
+    return name;
+  };
+  while (true) {
+    const std::string name = read_name("attribute name");
+    if (name.empty()) return;  // end of the header
+    const std::string type = read_name(name.c_str());
+    const int32_t size = read_i32(name.c_str());
+    const int64_t left = file_size - static_cast<int64_t>(in.tellg());
+    if (size < 0 || size > left) {
+      throw InputError(file, name, "corrupt OpenEXR header: attribute size beyond the end of the file",
+                       std::to_string(size) + " bytes", "at most the " + std::to_string(left) + " bytes left");
+    }
+    std::string value(static_cast<size_t>(size), '\0');
+    in.read(value.data(), size);
+    const int fixed = FixedAttributeSize(type);
+    if ((fixed != 0 && size != fixed) || (fixed == 0 && !ValueFillsItsSize(type, value, max_name))) {
+      throw InputError(file, name, "corrupt OpenEXR header: the value does not fill its declared size",
+                       type + ", " + std::to_string(size) + " bytes",
+                       fixed != 0 ? std::to_string(fixed) + " bytes" : "a well-formed " + type);
+    }
+  }
+}
+
+// The decoded pixels a file of this size can hold: the stock codecs compress
+// at most ~1000:1 (deflate's limit), so a header promising more is corrupt
+// (and would only make us allocate it).
+constexpr int64_t kMaxExpansion = 2048;
+constexpr int64_t kMaxSlackBytes = int64_t{1} << 20;
+
 }  // namespace
 
 void WriteExr(const fs::path& path, const Frame& frame, const std::vector<FloatLayer>& layers,
@@ -301,6 +401,7 @@ void WriteExr(const fs::path& path, const Frame& frame, const std::vector<FloatL
 ExrContents ReadExr(const fs::path& path) {
   const std::string file = path.string();
   try {
+    CheckExrHeader(file);
     Imf::InputFile in(path.c_str());
     if (!in.isComplete()) {
       throw InputError(file, "", "incomplete OpenEXR file (truncated?)");
@@ -317,6 +418,15 @@ ExrContents ReadExr(const fs::path& path) {
     const int width = static_cast<int>(w64), height = static_cast<int>(h64);
     const int x0 = window.min.x, y0 = window.min.y;
 
+    int64_t channels = 0;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it) ++channels;
+    const int64_t decoded_bytes = 4 * channels * w64 * h64, file_bytes = static_cast<int64_t>(fs::file_size(path));
+    if (decoded_bytes > kMaxExpansion * file_bytes + kMaxSlackBytes) {
+      throw InputError(file, "dataWindow", "image larger than the file can hold (corrupt header)",
+                       SizeText(int(w64), int(h64)) + " x " + std::to_string(channels) + " channels in " +
+                           std::to_string(file_bytes) + " bytes",
+                       "at most " + std::to_string(kMaxExpansion) + " decoded bytes per file byte");
+    }
     const Imf::Channel* dn_channel = header.channels().findChannel(kDnChannel);
     if (dn_channel == nullptr) {
       throw InputError(file, "channels", "no \"dn\" channel", "", "a UINT channel named \"dn\"");

@@ -42,3 +42,21 @@ starsim_add_fuzzer(sky_scenario
        ${SRC}/optics/spectrum.cc ${SRC}/optics/camera.cc ${SRC}/optics/distortion.cc ${SRC}/core/errors.cc
        ${SRC}/core/atomic_file.cc ${SRC}/core/batch_random.cc ${SRC}/core/random.cc ${SRC}/core/parallel.cc
   DEPS yaml-cpp Eigen3::Eigen PkgConfig::FFTW3 PkgConfig::FFTW3F)
+
+# Targets that need most of a library (the study runner pulls in the
+# centroiders and Ceres) link starsim's own libraries, which in this build are
+# instrumented the same way: every starsim target takes its flags from
+# starsim_warnings. The Debian libraries (static Ceres, OpenEXR, libpng) stay
+# uninstrumented; EIGEN_MALLOC_ALREADY_ALIGNED=1 keeps Eigen on the allocator
+# Ceres was built with (see cmake/StarsimHelpers.cmake).
+target_compile_options(starsim_warnings INTERFACE ${FUZZ_FLAGS})
+target_compile_definitions(starsim_warnings INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+function(starsim_add_linked_fuzzer name)
+  add_executable(fuzz_${name} fuzz_${name}.cc)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${name} PRIVATE ${ARGN} starsim_warnings)
+endfunction()
+starsim_add_linked_fuzzer(exr starsim::detector)
+starsim_add_linked_fuzzer(png starsim::detector)
+starsim_add_linked_fuzzer(study_scenario starsim::scenarios)
+starsim_add_linked_fuzzer(study_records starsim::scenarios)

@@ -1,28 +1,15 @@
-// libFuzzer target: the FITS frame reader (detector/fits_io.h, ReadFits) on
-// arbitrary bytes written to a temporary file (cfitsio reads files); bad
-// input must throw InputError only.
-#include <unistd.h>
-
-#include <cstddef>
-#include <cstdint>
-#include <cstdio>
-#include <filesystem>
-#include <string>
-
+// libFuzzer target: the FITS frame reader (detector/fits_io.h, ReadFits) and
+// the frame metadata in its header, on arbitrary bytes written to a
+// temporary file (cfitsio reads files); bad input must throw InputError only.
 #include "core/errors.h"
 #include "detector/fits_io.h"
+#include "fuzz/fuzz_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path =
-      (std::filesystem::temp_directory_path() / ("starsim_fuzz_fits_" + std::to_string(::getpid()) + ".fits")).string();
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) return 0;
-  std::fwrite(data, 1, size, f);
-  std::fclose(f);
+  const starsim::fuzz::TempInput input(data, size, "fits", ".fits");
   try {
-    starsim::detector::ReadFits(path);
+    starsim::detector::ReadFits(input.path());
   } catch (const starsim::InputError&) {
   }
-  std::remove(path.c_str());
   return 0;
 }

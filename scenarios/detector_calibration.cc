@@ -53,12 +53,16 @@ std::string Num(double v) {
 // ---------------------------------------------------------------- parsing
 
 // Recursive merge of YAML maps: keys of `over` replace or extend `base`.
-YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over, const std::string& source, const std::string& path) {
   if (!over.IsMap() || !base.IsMap()) return YAML::Clone(over);
   YAML::Node out = YAML::Clone(base);
   for (const auto& kv : over) {
-    const std::string key = kv.first.as<std::string>();
-    out[key] = out[key] ? Merge(out[key], kv.second) : YAML::Clone(kv.second);
+    if (!kv.first.IsScalar()) {
+      throw InputError(source, path, "a key must be a plain name, not a list or mapping", "line " + std::to_string(kv.first.Mark().line + 1),
+                       "keys of a sky scenario (docs/scenario.md)");
+    }
+    const std::string key = kv.first.Scalar();
+    out[key] = out[key] ? Merge(out[key], kv.second, source, path + "." + key) : YAML::Clone(kv.second);
   }
   return out;
 }
@@ -627,10 +631,11 @@ DetectorCalibrationScenario ParseDetectorCalibrationScenario(const std::string& 
   sc.seed = static_cast<uint64_t>(top.Integer("seed", 1, 0, std::numeric_limits<int64_t>::max()));
   sc.threads = static_cast<int>(top.Integer("threads", 0, 0, 1024));
   // The sky: the embedded default scenario with this file's overrides.
-  YAML::Node sky_over = root["sky"] ? YAML::Clone(root["sky"]) : YAML::Node(YAML::NodeType::Map);
+  // Read in place, not cloned: a clone loses the line numbers errors name.
+  const YAML::Node sky_over = root["sky"] ? root["sky"] : YAML::Node(YAML::NodeType::Map);
   if (!sky_over.IsMap()) throw InputError(source_name, "sky", "must be a mapping", "", "keys of a sky scenario (docs/scenario.md)");
   if (sky_over["kind"]) throw InputError(source_name, "sky.kind", "unknown key", "kind", "sky keys other than kind");
-  YAML::Node sky = Merge(YAML::Load(kDefaultSkyScenarioYaml), sky_over);
+  YAML::Node sky = Merge(YAML::Load(kDefaultSkyScenarioYaml), sky_over, source_name, "sky");
   sky["seed"] = sc.seed;
   sky["threads"] = sc.threads;
   YAML::Emitter emitted;

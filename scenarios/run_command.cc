@@ -65,7 +65,12 @@ void Progress(const std::string& stage, int done, int total) {
 std::string Kind(const std::string& path, const std::string& text) {
   const YAML::Node root = LoadScenarioYaml(text, path);
   if (!root.IsMap()) throw InputError(path, "<top>", "a scenario must be a mapping", "", "a YAML mapping with a kind");
-  if (root["kind"]) return root["kind"].as<std::string>();
+  if (const YAML::Node kind = root["kind"]) {
+    if (!kind.IsScalar()) {
+      throw InputError(path, "kind", "must be a plain name", "", "sky, lab, detector-calibration, lens-survey, study, dataset");
+    }
+    return kind.Scalar();
+  }
   return root["projector"] ? "lab" : "sky";
 }
 

@@ -53,8 +53,8 @@ YAML::Node LoadBase(const YAML::Node& root, const std::string& source, std::stri
     throw InputError(source, "base", "must be default, a scenario file name or a mapping", Flow(b), "default, a path, or a sky scenario mapping");
   }
   if (!base.IsMap()) throw InputError(*name, "<top>", "a scenario must be a mapping");
-  if (base["kind"] && base["kind"].as<std::string>() != "sky") {
-    throw InputError(source, "base", "the base must be a sky scenario", base["kind"].as<std::string>(), "kind: sky");
+  if (const YAML::Node kind = base["kind"]; kind && (!kind.IsScalar() || kind.Scalar() != "sky")) {
+    throw InputError(source, "base", "the base must be a sky scenario", Flow(kind), "kind: sky");
   }
   return base;
 }

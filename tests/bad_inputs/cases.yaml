@@ -3291,3 +3291,24 @@
   setup: 'cd {dir} && {bin} run {file} -o a >/dev/null 2>&1 && printf ''{"frame": 0,'' > a/records/frame_00000000.json'
   status: 2
   stderr: '{dir}/a/records/frame_00000000.json: damaged dataset record: not JSON (got byte 13;'
+- name: study_base_kind_not_scalar
+  args: run {file} -o {dir}/out
+  file: |
+    kind: study
+    trials: 4
+    base: {kind: [sky]}
+  status: 2
+  stderr: '{dir}/input.yaml: base: the base must be a sky scenario (got [sky]; accepted: kind: sky)'
+- name: run_kind_not_scalar
+  args: run {file} -o {dir}/out
+  file: |
+    kind: {a: 1}
+  status: 2
+  stderr: '{dir}/input.yaml: kind: must be a plain name (accepted: sky, lab, detector-calibration, lens-survey, study, dataset)'
+- name: detector_calibration_sky_key_not_scalar
+  args: run {file} -o {dir}/out
+  file: |
+    kind: detector-calibration
+    sky: {[1]: 2}
+  status: 2
+  stderr: '{dir}/input.yaml: sky: a key must be a plain name, not a list or mapping (got line 2; accepted: keys of a sky scenario (docs/scenario.md))'
