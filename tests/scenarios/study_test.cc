@@ -3,6 +3,7 @@
 // input is refused with nothing overwritten.
 #include "scenarios/study.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -11,6 +12,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <random>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -147,6 +151,111 @@ TEST_F(StudyTest, ResumeAfterAKilledRunGivesTheSameResult) {
   for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
 }
 
+// Every file under dir (relative name -> bytes), skipping `skip` (names that
+// legitimately differ, e.g. a log).
+std::map<std::string, std::string> Tree(const fs::path& dir) {
+  std::map<std::string, std::string> t;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.is_regular_file()) t[fs::relative(e.path(), dir).string()] = ReadFileToString(e.path());
+  }
+  return t;
+}
+
+// Spawns `starsim run yaml -o out --threads 2 [--resume]`, kills it with
+// SIGKILL as soon as kill_now() holds (polled every 0.2 ms) and returns
+// whether it was killed; a run that ends by itself must exit 0.
+bool RunAndKillWhen(const char* binary, const fs::path& yaml, const fs::path& out, bool resume,
+                    const std::function<bool()>& kill_now) {
+  std::vector<std::string> args = {binary, "run", yaml.string(), "-o", out.string(), "--threads", "2"};
+  if (resume) args.push_back("--resume");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&quiet, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, binary, &quiet, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&quiet);
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (kill_now()) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  if (WIFSIGNALED(status)) return true;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  return false;
+}
+
+long RecordFiles(const fs::path& out) {
+  std::error_code ec;
+  long n = 0;
+  for (auto it = fs::directory_iterator(out / "records", ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    n += it->path().string().find(".tmp-") == std::string::npos;
+  }
+  return n;
+}
+
+// Kills a run at random points over its whole length and resumes it each
+// time: twice in the start-up (random instants before any record), three
+// times at a random number of completed records, and once the moment every
+// record exists (while the results are written). The directory must end
+// byte-identical to an uninterrupted run's, with no temporary file left. The
+// points come from a fixed seed.
+void KillAtRandomPointsAndResume(const char* binary, const fs::path& dir, const std::string& text) {
+  const fs::path yaml = dir / "study.yaml";
+  std::ofstream(yaml) << text;
+  const auto never = [] { return false; };
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_FALSE(RunAndKillWhen(binary, yaml, dir / "reference", false, never));
+  const auto full = std::chrono::steady_clock::now() - t0;
+  const long total = RecordFiles(dir / "reference");
+  std::mt19937_64 rng(20261213);
+  const fs::path out = dir / "killed";
+  int kills = 0;
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    std::function<bool()> when;
+    long target = total;
+    if (attempt < 2) {
+      const auto at = std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          full * std::uniform_real_distribution<double>(0.0, 0.3)(rng));
+      when = [at, &out] { return std::chrono::steady_clock::now() >= at && RecordFiles(out) == 0; };
+    } else {
+      if (attempt < 5) target = std::uniform_int_distribution<long>(std::min(RecordFiles(out) + 1, total), total)(rng);
+      when = [target, &out] { return RecordFiles(out) >= target; };
+    }
+    const bool killed = RunAndKillWhen(binary, yaml, out, attempt > 0, when);
+    kills += killed;
+    std::printf("run %d (%s): %s with %ld of %ld record files\n", attempt + 1,
+                attempt < 2 ? "start-up" : ("at " + std::to_string(target) + " records").c_str(), killed ? "killed" : "finished",
+                RecordFiles(out), total);
+  }
+  ASSERT_FALSE(RunAndKillWhen(binary, yaml, out, true, never));
+  EXPECT_GE(kills, 4) << "too few kills landed inside the run";
+  const auto want = Tree(dir / "reference"), got = Tree(out);
+  EXPECT_EQ(got.size(), want.size());
+  for (const auto& [name, bytes] : want) {
+    ASSERT_TRUE(got.count(name)) << name << " missing after " << kills << " kills";
+    EXPECT_TRUE(got.at(name) == bytes) << name << " differs after " << kills << " kills";
+  }
+  for (const auto& [name, bytes] : got) EXPECT_EQ(name.find(".tmp-"), std::string::npos) << name;
+}
+
+TEST_F(StudyTest, StudyKilledAtRandomPointsResumesToTheSameResult) {
+  const char* binary = std::getenv("STARSIM_BINARY");
+  if (!binary) GTEST_SKIP() << "STARSIM_BINARY not set (run through ctest)";
+  std::string text = kStudy;
+  text.replace(text.find("trials: 60"), 10, "trials: 120");
+  text.replace(text.find("block_trials: 5"), 15, "block_trials: 2");
+  KillAtRandomPointsAndResume(binary, dir_, text);
+}
+
 constexpr const char* kDataset = R"(kind: dataset
 seed: 3
 frames: 3
@@ -165,6 +274,14 @@ dataset:
   rate_deg_per_s: 0.05
   line_time_us: 30
 )";
+
+TEST_F(StudyTest, DatasetKilledAtRandomPointsResumesToTheSameResult) {
+  const char* binary = std::getenv("STARSIM_BINARY");
+  if (!binary) GTEST_SKIP() << "STARSIM_BINARY not set (run through ctest)";
+  std::string text = kDataset;
+  text.replace(text.find("frames: 3"), 9, "frames: 24\nblock_trials: 2");
+  KillAtRandomPointsAndResume(binary, dir_, text);
+}
 
 std::string ErrorOf(const std::string& text) {
   try {
