@@ -247,6 +247,8 @@ nlohmann::json ReadDatasetRecord(const fs::path& path, int64_t frame) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path.string(), "", "damaged dataset record: not JSON", "byte " + std::to_string(e.byte),
                      "the record starsim wrote (delete it and --resume to redo the frame)");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double's range
+    throw InputError(path.string(), "", "damaged dataset record: not JSON", e.what(), "the record starsim wrote (delete it and --resume to redo the frame)");
   }
   const auto bad = [&](const char* key, const char* problem) {
     throw InputError(path.string(), key, std::string("damaged dataset record: ") + problem, "",

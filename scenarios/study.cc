@@ -383,6 +383,8 @@ StudyJsonContents ReadStudyJson(const fs::path& path) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path.string(), "", "damaged study.json: not JSON", "byte " + std::to_string(e.byte),
                      "the study.json starsim wrote");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double's range
+    throw InputError(path.string(), "", "damaged study.json: not JSON", e.what(), "the study.json starsim wrote");
   }
   const auto field = [&](const char* key) {
     if (!j.is_object() || !j.contains(key) || !j[key].is_string()) {

@@ -10,7 +10,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 runs=${1:-100000}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(catalog pixel_format fits sky_scenario)
+[ ${#targets[@]} -gt 0 ] || targets=(catalog pixel_format fits exr png sky_scenario study_scenario study_records)
 build=${STARSIM_FUZZ_BUILD:-$root/build-fuzz}
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTARSIM_FUZZ=ON \
   -DSTARSIM_BUILD_TESTS=OFF -DSTARSIM_BUILD_BENCHMARKS=OFF >/dev/null

@@ -3312,3 +3312,8 @@
     sky: {[1]: 2}
   status: 2
   stderr: '{dir}/input.yaml: sky: a key must be a plain name, not a list or mapping (got line 2; accepted: keys of a sky scenario (docs/scenario.md))'
+- name: merge_study_json_number_overflow
+  args: merge {dir}/a -o {dir}/out
+  setup: 'mkdir -p {dir}/a && printf ''{"kind": 9e999}'' > {dir}/a/study.json'
+  status: 2
+  stderr: '{dir}/a/study.json: damaged study.json: not JSON (got [json.exception.out_of_range.406] number overflow parsing ''9e999''; accepted: the study.json starsim wrote)'

@@ -109,48 +109,6 @@ TEST_F(StudyTest, StampModeGivesTheSameResultsAsFullFrames) {
   EXPECT_GT(Read(a / "stars.csv").size(), 2000u);
 }
 
-TEST_F(StudyTest, ResumeAfterAKilledRunGivesTheSameResult) {
-  const char* binary = std::getenv("STARSIM_BINARY");
-  if (!binary) GTEST_SKIP() << "STARSIM_BINARY not set (run through ctest)";
-  std::string text = kStudy;
-  text.replace(text.find("trials: 60"), 10, "trials: 200");
-  text.replace(text.find("block_trials: 5"), 15, "block_trials: 2");
-  const fs::path yaml = dir_ / "study.yaml";
-  std::ofstream(yaml) << text;
-  const fs::path reference = Run(text, "reference");
-  // Run the command, kill -9 it when about half of the 100 blocks are recorded.
-  const fs::path out = dir_ / "killed";
-  const std::string y = yaml.string(), o = out.string();
-  std::vector<std::string> args = {binary, "run", y, "-o", o, "--threads", "1"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, binary, nullptr, nullptr, argv.data(), environ), 0);
-  auto recorded = [&] {
-    int n = 0;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(out / "records", ec)) n += e.path().string().ends_with(".trials.csv");
-    return n;
-  };
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (recorded() < 50 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it was killed";
-  const int at_kill = recorded();
-  EXPECT_GE(at_kill, 50);
-  EXPECT_LT(at_kill, 100);
-  EXPECT_FALSE(fs::exists(out / "summary.csv"));
-  // Without --resume the directory is refused; with it, the run completes.
-  const std::string cmd = std::string(binary) + " run " + y + " -o " + o + " --threads 2";
-  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " 2>/dev/null >/dev/null").c_str())), 2);
-  ASSERT_EQ(WEXITSTATUS(std::system((cmd + " --resume >/dev/null 2>&1").c_str())), 0);
-  for (const char* f : kResults) EXPECT_EQ(Read(out / f), Read(reference / f)) << f;
-  for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
-}
-
 // Every file under dir (relative name -> bytes), skipping `skip` (names that
 // legitimately differ, e.g. a log).
 std::map<std::string, std::string> Tree(const fs::path& dir) {
@@ -161,12 +119,12 @@ std::map<std::string, std::string> Tree(const fs::path& dir) {
   return t;
 }
 
-// Spawns `starsim run yaml -o out --threads 2 [--resume]`, kills it with
+// Spawns `starsim run yaml -o out --threads N [--resume]`, kills it with
 // SIGKILL as soon as kill_now() holds (polled every 0.2 ms) and returns
 // whether it was killed; a run that ends by itself must exit 0.
 bool RunAndKillWhen(const char* binary, const fs::path& yaml, const fs::path& out, bool resume,
-                    const std::function<bool()>& kill_now) {
-  std::vector<std::string> args = {binary, "run", yaml.string(), "-o", out.string(), "--threads", "2"};
+                    const std::function<bool()>& kill_now, int threads = 2) {
+  std::vector<std::string> args = {binary, "run", yaml.string(), "-o", out.string(), "--threads", std::to_string(threads)};
   if (resume) args.push_back("--resume");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -199,6 +157,33 @@ long RecordFiles(const fs::path& out) {
     n += it->path().string().find(".tmp-") == std::string::npos;
   }
   return n;
+}
+
+TEST_F(StudyTest, ResumeAfterAKilledRunGivesTheSameResult) {
+  const char* binary = std::getenv("STARSIM_BINARY");
+  if (!binary) GTEST_SKIP() << "STARSIM_BINARY not set (run through ctest)";
+  std::string text = kStudy;
+  text.replace(text.find("trials: 60"), 10, "trials: 200");
+  text.replace(text.find("block_trials: 5"), 15, "block_trials: 2");
+  const fs::path yaml = dir_ / "study.yaml";
+  std::ofstream(yaml) << text;
+  const fs::path reference = Run(text, "reference");
+  // Run the command, kill -9 it when about half of the 100 blocks are recorded.
+  const fs::path out = dir_ / "killed";
+  const std::string y = yaml.string(), o = out.string();
+  const auto recorded = [&] { return RecordFiles(out) / 2; };  // trials.csv and stars.csv per block
+  ASSERT_TRUE(RunAndKillWhen(binary, yaml, out, false, [&] { return recorded() >= 50; }, 1))
+      << "the run finished before it was killed";
+  const long at_kill = recorded();
+  EXPECT_GE(at_kill, 50);
+  EXPECT_LT(at_kill, 100);
+  EXPECT_FALSE(fs::exists(out / "summary.csv"));
+  // Without --resume the directory is refused; with it, the run completes.
+  const std::string cmd = std::string(binary) + " run " + y + " -o " + o + " --threads 2";
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " 2>/dev/null >/dev/null").c_str())), 2);
+  ASSERT_EQ(WEXITSTATUS(std::system((cmd + " --resume >/dev/null 2>&1").c_str())), 0);
+  for (const char* f : kResults) EXPECT_EQ(Read(out / f), Read(reference / f)) << f;
+  for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos);
 }
 
 // Kills a run at random points over its whole length and resumes it each
