@@ -11,6 +11,7 @@
 #include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -262,6 +263,13 @@ Imf::Slice SliceFor(Imf::PixelType type, T* data, int width, int x0, int y0) {
 // This walks the single-part header (magic, version flags, then name\0
 // type\0 int32-size value, up to an empty name) before OpenEXR sees it and
 // refuses a size beyond the end of the file or one its type cannot have.
+// The decoded pixels a file of this size can hold: the stock codecs compress
+// at most ~1000:1 (deflate's limit), so a header promising more is corrupt
+// (and would only make us allocate it).
+constexpr int64_t kMaxExpansion = 2048;
+constexpr int64_t kMaxSlackBytes = int64_t{1} << 20;
+constexpr int64_t kMaxSide = 1 << 20;
+
 int32_t LittleEndian32(const unsigned char* b) {
   return static_cast<int32_t>(uint32_t{b[0]} | uint32_t{b[1]} << 8 | uint32_t{b[2]} << 16 | uint32_t{b[3]} << 24);
 }
@@ -326,9 +334,10 @@ void CheckExrHeader(const std::string& file) {
     if (!in) throw InputError(file, what, "truncated OpenEXR header");
     return name;
   };
+  int64_t bytes_per_pixel = 0, width = 0, height = 0, tile_pixels = 0;
   while (true) {
     const std::string name = read_name("attribute name");
-    if (name.empty()) return;  // end of the header
+    if (name.empty()) break;  // end of the header
     const std::string type = read_name(name.c_str());
     const int32_t size = read_i32(name.c_str());
     const int64_t left = file_size - static_cast<int64_t>(in.tellg());
@@ -344,14 +353,34 @@ void CheckExrHeader(const std::string& file) {
                        type + ", " + std::to_string(size) + " bytes",
                        fixed != 0 ? std::to_string(fixed) + " bytes" : "a well-formed " + type);
     }
+    const auto* b = reinterpret_cast<const unsigned char*>(value.data());
+    if (name == "dataWindow" && type == "box2i") {
+      width = int64_t{LittleEndian32(b + 8)} - LittleEndian32(b) + 1;
+      height = int64_t{LittleEndian32(b + 12)} - LittleEndian32(b + 4) + 1;
+    } else if (name == "channels" && type == "chlist") {
+      for (size_t i = 0; value[i] != '\0'; i += 16) {
+        i = value.find('\0', i) + 1;
+        bytes_per_pixel += LittleEndian32(b + i) == 1 ? 2 : 4;  // HALF, else UINT or FLOAT
+      }
+    } else if (name == "tiles" && type == "tiledesc") {
+      tile_pixels = int64_t{static_cast<uint32_t>(LittleEndian32(b))} * static_cast<uint32_t>(LittleEndian32(b + 4));
+    }
+  }
+  // OpenEXR sizes its line and tile buffers from these before reading a
+  // pixel, so an absurd window is refused here.
+  if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide) {
+    throw InputError(file, "dataWindow", "image size out of range", std::to_string(width) + "x" + std::to_string(height),
+                     "1.." + std::to_string(kMaxSide) + " per side");
+  }
+  const int64_t decoded = bytes_per_pixel * std::max(width * height, tile_pixels);
+  if (decoded > kMaxExpansion * file_size + kMaxSlackBytes) {
+    throw InputError(file, "dataWindow", "image larger than the file can hold (corrupt header)",
+                     std::to_string(width) + "x" + std::to_string(height) + ", " + std::to_string(bytes_per_pixel) +
+                         " bytes per pixel in " + std::to_string(file_size) + " bytes",
+                     "at most " + std::to_string(kMaxExpansion) + " decoded bytes per file byte");
   }
 }
 
-// The decoded pixels a file of this size can hold: the stock codecs compress
-// at most ~1000:1 (deflate's limit), so a header promising more is corrupt
-// (and would only make us allocate it).
-constexpr int64_t kMaxExpansion = 2048;
-constexpr int64_t kMaxSlackBytes = int64_t{1} << 20;
 
 }  // namespace
 
@@ -410,7 +439,6 @@ ExrContents ReadExr(const fs::path& path) {
     const Imath::Box2i window = header.dataWindow();
     const int64_t w64 = int64_t{window.max.x} - window.min.x + 1;
     const int64_t h64 = int64_t{window.max.y} - window.min.y + 1;
-    constexpr int64_t kMaxSide = 1 << 20;
     if (w64 < 1 || h64 < 1 || w64 > kMaxSide || h64 > kMaxSide) {
       throw InputError(file, "dataWindow", "image size out of range", SizeText(int(w64), int(h64)),
                        "1.." + std::to_string(kMaxSide) + " per side");
@@ -418,15 +446,6 @@ ExrContents ReadExr(const fs::path& path) {
     const int width = static_cast<int>(w64), height = static_cast<int>(h64);
     const int x0 = window.min.x, y0 = window.min.y;
 
-    int64_t channels = 0;
-    for (auto it = header.channels().begin(); it != header.channels().end(); ++it) ++channels;
-    const int64_t decoded_bytes = 4 * channels * w64 * h64, file_bytes = static_cast<int64_t>(fs::file_size(path));
-    if (decoded_bytes > kMaxExpansion * file_bytes + kMaxSlackBytes) {
-      throw InputError(file, "dataWindow", "image larger than the file can hold (corrupt header)",
-                       SizeText(int(w64), int(h64)) + " x " + std::to_string(channels) + " channels in " +
-                           std::to_string(file_bytes) + " bytes",
-                       "at most " + std::to_string(kMaxExpansion) + " decoded bytes per file byte");
-    }
     const Imf::Channel* dn_channel = header.channels().findChannel(kDnChannel);
     if (dn_channel == nullptr) {
       throw InputError(file, "channels", "no \"dn\" channel", "", "a UINT channel named \"dn\"");

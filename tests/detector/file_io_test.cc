@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/errors.h"
 #include "detector/exr_io.h"
 #include "detector/fits_io.h"
@@ -605,6 +606,40 @@ TEST_F(FileIoTest, ExrRejectsBadLayersAndAttributes) {
     EXPECT_INPUT_ERROR_NAMING(WriteExr(path, frame, {}, {{name, "x"}}), name);
   }
   EXPECT_FALSE(fs::exists(path));
+}
+
+// OpenEXR 3.1 trusts the sizes a header declares (fuzz/README.md): ReadExr
+// walks the header first. Each edit below makes a well-formed file lie about
+// one size; each must be refused by name before OpenEXR allocates anything.
+TEST_F(FileIoTest, ExrHeaderThatLiesAboutSizesIsRefusedBeforeOpenExrReadsIt) {
+  const fs::path good = Path("good.exr");
+  WriteExr(good, TestFrame());
+  const std::string bytes = ReadFileToString(good);
+  // The int32 after "name\0type\0" is the attribute's size; its value follows.
+  const auto at = [&](const std::string& name_and_type) {
+    const size_t pos = bytes.find(name_and_type);
+    EXPECT_NE(pos, std::string::npos) << name_and_type;
+    return pos + name_and_type.size();
+  };
+  const auto edited = [&](size_t offset, int32_t value, const std::string& file) {
+    std::string b = bytes;
+    std::memcpy(b.data() + offset, &value, 4);  // little-endian, as the file
+    std::ofstream(Path(file), std::ios::binary) << b;
+    return Path(file);
+  };
+  const std::string bayer(std::string("BAYERPAT\0string\0", 16));
+  EXPECT_INPUT_ERROR_NAMING(ReadExr(edited(at(bayer), 0x7fffff00, "huge_string.exr")),
+                            "BAYERPAT: corrupt OpenEXR header: attribute size beyond the end of the file");
+  const std::string window(std::string("dataWindow\0box2i\0", 17));
+  EXPECT_INPUT_ERROR_NAMING(ReadExr(edited(at(window), 12, "short_box.exr")),
+                            "dataWindow: corrupt OpenEXR header: the value does not fill its declared size");
+  EXPECT_INPUT_ERROR_NAMING(ReadExr(edited(at(window) + 4 + 8, 1 << 19, "huge_window.exr")),
+                            "dataWindow: image larger than the file can hold");
+  const std::string channels(std::string("channels\0chlist\0", 16));
+  int32_t chlist_size;
+  std::memcpy(&chlist_size, bytes.data() + at(channels), 4);
+  EXPECT_INPUT_ERROR_NAMING(ReadExr(edited(at(channels), chlist_size - 1, "short_chlist.exr")),
+                            "channels: corrupt OpenEXR header: the value does not fill its declared size");
 }
 
 // --- PNG --------------------------------------------------------------------
