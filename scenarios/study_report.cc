@@ -108,11 +108,12 @@ void CheckBlockRecords(const fs::path& trials_path, const std::string& trials, c
     if (!IsWhole(v[0], lo, hi)) DamagedRecord(stars_path, n, "trial outside the block", line);
     if (!IsWhole(v[1], 0, configs)) DamagedRecord(stars_path, n, "configuration out of range", line);
     if (v[14] != 0.0 && v[14] != 1.0) DamagedRecord(stars_path, n, "ok must be 0 or 1", line);
-    if (v[14] == 1.0) {
-      for (int k = 10; k < 14; ++k) {
-        if (!std::isfinite(v[k]) || (k >= 12 && v[k] < 0)) DamagedRecord(stars_path, n, "a fitted star needs finite errors", line);
-      }
+    // A fitted star's errors are finite (RunStudy writes ok only then); its
+    // standard deviations may be NaN (an estimator without a covariance), never negative.
+    if (v[14] == 1.0 && (!std::isfinite(v[10]) || !std::isfinite(v[11]))) {
+      DamagedRecord(stars_path, n, "a fitted star needs finite errors", line);
     }
+    if (v[12] < 0 || v[13] < 0) DamagedRecord(stars_path, n, "a negative standard deviation", line);
   }
   if (!stars.empty() && stars.back() != '\n') DamagedRecord(stars_path, 0, "the last row is cut short", "");
 }

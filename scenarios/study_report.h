@@ -21,9 +21,10 @@ void FinalizeStudy(const StudyScenario& study, const std::vector<std::filesystem
 
 // Checks one block's records as RunStudy writes them: trials.csv has one row
 // per trial of [first, last), in order; stars.csv has 15 numbers a row, the
-// trial in the block, the configuration below `configs`, ok 0 or 1 and
-// finite errors where ok. Anything else (a damaged, foreign or hand-edited
-// record) is an InputError naming the file and line, never a silent statistic.
+// trial in the block, the configuration below `configs`, ok 0 or 1, finite
+// errors where ok and no negative standard deviation. Anything else (a
+// damaged, foreign or hand-edited record) is an InputError naming the file
+// and line, never a silent statistic.
 void CheckBlockRecords(const std::filesystem::path& trials_path, const std::string& trials,
                        const std::filesystem::path& stars_path, const std::string& stars, int64_t first,
                        int64_t last, int configs);
