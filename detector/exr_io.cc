@@ -301,8 +301,9 @@ bool ValueFillsItsSize(const std::string& type, const std::string& v, size_t max
   }
   if (type == "preview") {  // int32 width, height, then width x height RGBA bytes
     if (v.size() < 8) return false;
-    const int64_t w = static_cast<uint32_t>(LittleEndian32(b)), h = static_cast<uint32_t>(LittleEndian32(b + 4));
-    return 8 + 4 * w * h == static_cast<int64_t>(v.size());
+    const uint64_t w = static_cast<uint32_t>(LittleEndian32(b)), h = static_cast<uint32_t>(LittleEndian32(b + 4));
+    const uint64_t pixels = (v.size() - 8) / 4;  // w x h must equal it (no overflowing product)
+    return (v.size() - 8) % 4 == 0 && (w == 0 ? pixels == 0 : pixels % w == 0 && pixels / w == h);
   }
   return true;
 }
@@ -363,7 +364,12 @@ void CheckExrHeader(const std::string& file) {
         bytes_per_pixel += LittleEndian32(b + i) == 1 ? 2 : 4;  // HALF, else UINT or FLOAT
       }
     } else if (name == "tiles" && type == "tiledesc") {
-      tile_pixels = int64_t{static_cast<uint32_t>(LittleEndian32(b))} * static_cast<uint32_t>(LittleEndian32(b + 4));
+      const int64_t tx = static_cast<uint32_t>(LittleEndian32(b)), ty = static_cast<uint32_t>(LittleEndian32(b + 4));
+      if (tx < 1 || ty < 1 || tx > kMaxSide || ty > kMaxSide) {
+        throw InputError(file, "tiles", "tile size out of range", std::to_string(tx) + "x" + std::to_string(ty),
+                         "1.." + std::to_string(kMaxSide) + " per side");
+      }
+      tile_pixels = tx * ty;
     }
   }
   // OpenEXR sizes its line and tile buffers from these before reading a
