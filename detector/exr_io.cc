@@ -262,10 +262,12 @@ Imf::Slice SliceFor(Imf::PixelType type, T* data, int width, int x0, int y0) {
 // misaligned, so the next "size" is garbage (both found by fuzz/fuzz_exr).
 // This walks the single-part header (magic, version flags, then name\0
 // type\0 int32-size value, up to an empty name) before OpenEXR sees it and
-// refuses a size beyond the end of the file or one its type cannot have.
+// refuses a size beyond the end of the file or one its type cannot have,
+// and a data window larger than the file can hold.
+
 // The decoded pixels a file of this size can hold: the stock codecs compress
 // at most ~1000:1 (deflate's limit), so a header promising more is corrupt
-// (and would only make us allocate it).
+// (and would only make OpenEXR allocate it).
 constexpr int64_t kMaxExpansion = 2048;
 constexpr int64_t kMaxSlackBytes = int64_t{1} << 20;
 constexpr int64_t kMaxSide = 1 << 20;
