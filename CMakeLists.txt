@@ -34,9 +34,12 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 # The version and the source commit go into every truth file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE STARSIM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+# -DSTARSIM_GIT_DESCRIBE=... fixes it (byte comparisons across commits).
+if(NOT STARSIM_GIT_DESCRIBE)
+  execute_process(COMMAND git describe --always --dirty --tags
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    OUTPUT_VARIABLE STARSIM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
 if(NOT STARSIM_GIT_DESCRIBE)
   set(STARSIM_GIT_DESCRIBE "unknown")
 endif()
@@ -47,6 +50,8 @@ add_subdirectory(detector)
 add_subdirectory(sim)
 add_subdirectory(calib)
 add_subdirectory(scenarios)
+add_subdirectory(studies)
+add_subdirectory(app)
 add_subdirectory(fuzz)  # libFuzzer targets, only with -DSTARSIM_FUZZ=ON (fuzz/CMakeLists.txt)
 
 if(STARSIM_BUILD_TESTS)

@@ -19,5 +19,5 @@ target_link_libraries(calib_bench PRIVATE starsim::scenarios starsim_bench_main 
 add_executable(lens_bench lens_bench.cc)
 target_link_libraries(lens_bench PRIVATE starsim::scenarios starsim_bench_main starsim_warnings)
 add_executable(study_bench study_bench.cc)
-target_link_libraries(study_bench PRIVATE starsim::scenarios starsim_bench_main starsim_warnings)
+target_link_libraries(study_bench PRIVATE starsim::studies starsim_bench_main starsim_warnings)
 target_compile_definitions(study_bench PRIVATE STARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,11 +13,12 @@
 
 #include "calib/lab_calibration.h"
 #include "core/random.h"
+#include "core/units.h"
 
 namespace {
 
 using namespace starsim::calib;
-constexpr double kDeg = M_PI / 180.0;
+using starsim::kRadPerDeg;
 
 struct Problem {
   LabModelConstants c;
@@ -45,11 +46,11 @@ Problem MakeProblem(LabModelKind kind) {
   o.initial[kSPx] = 0.16;
   o.initial[kSPy] = 0.06;
   o.initial[kSPz] = 0.03;
-  o.initial[kPhiS] = 2.0 * kDeg;
-  o.initial[kThetaS] = -6.0 * kDeg;
-  o.initial[kPsiS] = 1.0 * kDeg;
-  o.initial[kPhiPl] = 3.0 * kDeg;
-  o.initial[kThetaPl] = -2.0 * kDeg;
+  o.initial[kPhiS] = 2.0 * kRadPerDeg;
+  o.initial[kThetaS] = -6.0 * kRadPerDeg;
+  o.initial[kPsiS] = 1.0 * kRadPerDeg;
+  o.initial[kPhiPl] = 3.0 * kRadPerDeg;
+  o.initial[kThetaPl] = -2.0 * kRadPerDeg;
   o.initial[kOAx] = 1296.0;
   o.initial[kOAy] = 972.0;
   o.initial[kK] = 0.0;

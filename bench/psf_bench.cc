@@ -24,7 +24,7 @@ void BM_SeidelTableBuild(benchmark::State& state) {
   optics::SeidelPsfOptions options;
   options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    optics::SeidelPsf psf(optics::SeidelLens::ThesisPrototype(), camera, optics::QuantumEfficiency::Default(), options);
+    optics::SeidelPsf psf(optics::SeidelLens::ThesisPrototype(), camera, starsim::QuantumEfficiency::Default(), options);
     benchmark::DoNotOptimize(&psf);
   }
 }
@@ -33,7 +33,7 @@ BENCHMARK(BM_SeidelTableBuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->U
 // One stamp per iteration, stars spread over the field and the sub-pixel phase.
 void BM_SeidelStamp(benchmark::State& state) {
   const optics::Camera camera(optics::CameraParams{});
-  static const optics::SeidelPsf psf(optics::SeidelLens::ThesisPrototype(), camera, optics::QuantumEfficiency::Default());
+  static const optics::SeidelPsf psf(optics::SeidelLens::ThesisPrototype(), camera, starsim::QuantumEfficiency::Default());
   const int channel = static_cast<int>(state.range(0));
   int64_t k = 0;
   for (auto _ : state) {

@@ -1,4 +1,4 @@
-// Render time of the default frame without I/O (DEVELOPERS.md: speed is
+// Render time of the default frame without I/O (docs/design.md: speed is
 // measured by benchmarks). Reports the whole render (star stamps + detector
 // noise chain) and the detector chain alone, on 1 and 2 threads.
 //

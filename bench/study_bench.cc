@@ -13,13 +13,14 @@
 #include <unistd.h>
 
 #include "core/atomic_file.h"
-#include "scenarios/dataset.h"
-#include "scenarios/study.h"
+#include "studies/dataset.h"
+#include "studies/study.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace starsim::scenarios;
+using namespace starsim::studies;
 
 fs::path FreshDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("starsim_bench_" + name + "_" + std::to_string(::getpid()));

@@ -1,9 +1,8 @@
 # Calibration algorithms: detection and centroiding, attitude, photon
-# transfer, lab/detector/lens fits. calib never links sim (DESIGN.md).
+# transfer, lab/detector/lens fits. calib never links sim (docs/design.md).
 # Each group of sources on its own lines.
 starsim_add_library(calib
   SRCS
-    calib.cc
     # photon transfer (EMVA 1288)
     photon_transfer.cc dark_fpn.cc
     # detection, centroiding, Cramér–Rao bound, attitude

@@ -3,7 +3,7 @@
 // Given unit vectors b_i measured in the sensor frame and their catalog
 // directions r_i (ICRS), find R_sensor_from_icrs minimising
 //     L(A) = ½ Σ a_i |b_i − A r_i|²,   a_i = 1 / σ_i²
-// (calibration-anchors.md section 6). Two solvers give the same optimum:
+// (Markley & Mortari 2000, docs/references.md). Two solvers give the same optimum:
 //   kSvd         B = Σ a_i b_i r_iᵀ = U S Vᵀ, A = U diag(1, 1, det U det V) Vᵀ;
 //   kDavenportQ  the eigenvector of the largest eigenvalue of Davenport's K.
 //

@@ -22,7 +22,7 @@ std::string_view BayerModeName(BayerMode mode) {
 }
 
 std::optional<BayerMode> ParseBayerMode(std::string_view name) {
-  for (BayerMode m : {BayerMode::kPerChannel, BayerMode::kGreenOnly, BayerMode::kBin2x2}) {
+  for (BayerMode m : kBayerModes) {
     if (BayerModeName(m) == name) return m;
   }
   return std::nullopt;
@@ -40,11 +40,28 @@ std::string_view CentroidMethodName(CentroidMethod method) {
 }
 
 std::optional<CentroidMethod> ParseCentroidMethod(std::string_view name) {
-  for (CentroidMethod m : {CentroidMethod::kThesisMoment, CentroidMethod::kCog, CentroidMethod::kIwcog,
-                           CentroidMethod::kGaussLsq, CentroidMethod::kGaussMl}) {
+  for (CentroidMethod m : kCentroidMethods) {
     if (CentroidMethodName(m) == name) return m;
   }
   return std::nullopt;
+}
+
+std::vector<std::string> BayerModeNames() {
+  std::vector<std::string> names;
+  for (BayerMode m : kBayerModes) names.emplace_back(BayerModeName(m));
+  return names;
+}
+
+std::vector<std::string> CentroidMethodNames() {
+  std::vector<std::string> names;
+  for (CentroidMethod m : kCentroidMethods) names.emplace_back(CentroidMethodName(m));
+  return names;
+}
+
+std::string CentroidMethodList() {
+  std::string list;
+  for (const std::string& n : CentroidMethodNames()) list += (list.empty() ? "" : ", ") + n;
+  return list;
 }
 
 namespace {

@@ -47,12 +47,20 @@
 namespace starsim::calib {
 
 enum class BayerMode { kPerChannel, kGreenOnly, kBin2x2 };
+inline constexpr std::array<BayerMode, 3> kBayerModes = {BayerMode::kPerChannel, BayerMode::kGreenOnly, BayerMode::kBin2x2};
 std::string_view BayerModeName(BayerMode mode);               // "per-channel", "green", "bin2x2"
 std::optional<BayerMode> ParseBayerMode(std::string_view name);
+std::vector<std::string> BayerModeNames();                    // in the order of kBayerModes
 
 enum class CentroidMethod { kThesisMoment, kCog, kIwcog, kGaussLsq, kGaussMl };
+// Every method, in the order of names, CSV columns and plots.
+inline constexpr std::array<CentroidMethod, 5> kCentroidMethods = {
+    CentroidMethod::kThesisMoment, CentroidMethod::kCog, CentroidMethod::kIwcog, CentroidMethod::kGaussLsq,
+    CentroidMethod::kGaussMl};
 std::string_view CentroidMethodName(CentroidMethod method);  // "thesis", "cog", "iwcog", "lsq", "ml"
 std::optional<CentroidMethod> ParseCentroidMethod(std::string_view name);
+std::vector<std::string> CentroidMethodNames();              // in the order of kCentroidMethods
+std::string CentroidMethodList();                            // "thesis, cog, iwcog, lsq, ml"
 
 // What the centroider must be told about the camera that a frame does not carry.
 struct NoiseModel {
@@ -133,7 +141,7 @@ double GaussianPixelFraction(double x_px, double y_px, double sigma_px, double x
 // Gaussian of width sigma_px in a (2 half_px + 1)-pixel window centred on the
 // pixel that contains the star, as a function of the true offset from that
 // pixel's centre, phase_px ∈ [−0.5, 0.5): the analytic S-curve with window
-// truncation (calibration-anchors.md section 5.2). Separable, so 1-D.
+// truncation (docs/references.md: the S-curve bias). Separable, so 1-D.
 // pedestal_ratio = (per-pixel background not subtracted) / (star electrons):
 // a pedestal adds to the denominator only and pulls the moment towards the
 // window centre. phase_y_px sets the fraction of the star inside the window rows.

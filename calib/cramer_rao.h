@@ -7,7 +7,7 @@
 // (sky + dark) per pixel. With Poisson signal + background and Gaussian read
 // noise (plus ADC quantisation, 1/(12 g²) e⁻²), the Fisher information is
 //     I_jk = Σ_i (∂μ_i/∂θ_j)(∂μ_i/∂θ_k) / (μ_i + σ_r² + 1/(12 g²))
-// (calibration-anchors.md section 5.3), θ = (x, y, N_c for each channel with
+// (Mortensen et al. 2010, docs/references.md), θ = (x, y, N_c for each channel with
 // light). The channel fluxes are nuisance parameters: the centroid bound is
 // the (x, y) block of I⁻¹. The background and the PSF shape are taken as
 // known (a background from a large ring, a calibrated PSF).

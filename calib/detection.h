@@ -11,7 +11,7 @@
 // centroid (eqs. 2.33–2.35) over a window centred on the brightest pixel. The
 // printed equations sum the numerator over 2η×2η and the denominator over
 // η×η, and an even window cannot be centred on a pixel; following
-// thesis-errata.md both sums run over one (2η+1)×(2η+1) window. I(x, y) is the
+// docs/thesis-errata.md both sums run over one (2η+1)×(2η+1) window. I(x, y) is the
 // raw mosaic DN minus the black level (no background subtraction, as in the
 // thesis; the sky pedestal pulls the moment towards the window centre).
 //

@@ -16,6 +16,7 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "core/units.h"
 
 namespace starsim::calib {
 namespace {
@@ -304,12 +305,11 @@ void SetDefaultLabBounds(const LabModelConstants& c, LabFitOptions* o) {
     o->lower[static_cast<size_t>(i)] = lo;
     o->upper[static_cast<size_t>(i)] = hi;
   };
-  constexpr double kDeg = M_PI / 180.0;
   set(kFP, 0.8, 1.25);
   set(kFS, 0.8, 1.25);
   for (int i : {kSPx, kSPy, kSPz}) set(i, x[static_cast<size_t>(i)] - 0.2, x[static_cast<size_t>(i)] + 0.2);
-  for (int i : {kPhiS, kThetaS, kPsiS}) set(i, x[static_cast<size_t>(i)] - 15 * kDeg, x[static_cast<size_t>(i)] + 15 * kDeg);
-  for (int i : {kPhiPl, kThetaPl}) set(i, x[static_cast<size_t>(i)] - 20 * kDeg, x[static_cast<size_t>(i)] + 20 * kDeg);
+  for (int i : {kPhiS, kThetaS, kPsiS}) set(i, x[static_cast<size_t>(i)] - 15 * kRadPerDeg, x[static_cast<size_t>(i)] + 15 * kRadPerDeg);
+  for (int i : {kPhiPl, kThetaPl}) set(i, x[static_cast<size_t>(i)] - 20 * kRadPerDeg, x[static_cast<size_t>(i)] + 20 * kRadPerDeg);
   set(kDPl, 0.7 * x[kDPl], 1.4 * x[kDPl]);
   set(kOAx, 0.0, c.sensor_width_px);
   set(kOAy, 0.0, c.sensor_height_px);

@@ -11,7 +11,7 @@
 // for equal Cᵢ = σ² I is l Q / σ²; the correction's Jacobian (1 + O(K r²),
 // < 0.3 % here) is not carried into Cᵢ.
 //
-// Gauge (thesis-errata.md): the projector → screen → sensor map of a plane is
+// Gauge (docs/thesis-errata.md): the projector → screen → sensor map of a plane is
 // a homography; the 14 parameters over-describe it. Three directions are
 // exactly unobservable: the common scale of S_P and D_pl, and F_P and F_S,
 // each compensated by the sensor pose and the screen tilt (F_S is observable

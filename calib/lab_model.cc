@@ -1,3 +1,4 @@
+#include "core/units.h"
 #include "calib/lab_model.h"
 
 #include <stdexcept>
@@ -28,18 +29,17 @@ const char* LabParamName(int index) { return (index >= 0 && index < kLabParamCou
 const char* LabParamUnit(int index) { return (index >= 0 && index < kLabParamCount) ? kInfo[index].unit : "?"; }
 
 LabParams ExampleLabParams() {
-  constexpr double kDeg = M_PI / 180.0;
   LabParams lp{};
   lp[kFP] = 1.0;
   lp[kFS] = 1.0;
   lp[kSPx] = 0.15;
   lp[kSPy] = 0.05;
   lp[kSPz] = 0.02;
-  lp[kPhiS] = 1.8 * kDeg;
-  lp[kThetaS] = -5.5 * kDeg;
-  lp[kPsiS] = 0.7 * kDeg;
-  lp[kPhiPl] = 2.0 * kDeg;
-  lp[kThetaPl] = -3.0 * kDeg;
+  lp[kPhiS] = 1.8 * kRadPerDeg;
+  lp[kThetaS] = -5.5 * kRadPerDeg;
+  lp[kPsiS] = 0.7 * kRadPerDeg;
+  lp[kPhiPl] = 2.0 * kRadPerDeg;
+  lp[kThetaPl] = -3.0 * kRadPerDeg;
   lp[kDPl] = 1.5;
   lp[kOAx] = 1310.0;
   lp[kOAy] = 960.0;

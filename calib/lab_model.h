@@ -4,7 +4,7 @@
 // the 14 lab parameters LP = {F_P, F_S, S_P (3), Φ_s, Θ_s, Ψ_s, Φ_pl, Θ_pl,
 // D_pl, OA (2), K} (eq. 2.37). Templated on the scalar so that Ceres can
 // differentiate it (ceres::Jet); nothing here depends on the ray tracer in
-// sim/ (calib never links sim, DESIGN.md): the two are independent
+// sim/ (calib never links sim, docs/design.md): the two are independent
 // implementations of the same geometry and are compared in
 // tests/sim/lab_rig_test.cc.
 //
@@ -16,7 +16,7 @@
 //    meets the LCD at its centre (W/2, H/2).
 //  * Sensor frame S: +z along the boresight, +x along detector columns, +y
 //    along rows; the pinhole projection is about the detector centre
-//    (width/2, height/2) (thesis-errata.md: OA only centres the distortion).
+//    (width/2, height/2) (docs/thesis-errata.md: OA only centres the distortion).
 //  * Rotations: R1, R2, R3 are the ACTIVE elementary rotations about x, y, z,
 //        R1(a) = [1 0 0; 0 c −s; 0 s c], R2(a) = [c 0 s; 0 1 0; −s 0 c],
 //        R3(a) = [c −s 0; s c 0; 0 0 1].
@@ -26,7 +26,7 @@
 //    sensor axes in P); R_SP = R_PSᵀ (eq. 2.13). All angles zero: the sensor
 //    looks along the projector's boresight.
 //  * F_P = f_P,true / f_P,nominal and F_S = f_S,true / f_S,nominal
-//    (thesis-errata.md on eq. 2.18), nominal focal lengths in
+//    (docs/thesis-errata.md on eq. 2.18), nominal focal lengths in
 //    LabModelConstants.
 //  * Distortion (eq. 2.21–2.25) is the thesis's CORRECTION of an imaged
 //    point: ideal = OA + s (1 + K (r² + r⁴)), s = imaged − OA, with OA in
@@ -234,7 +234,7 @@ bool ForwardIdealSensorPx(const LabGeometry<T>& g, const T& u_px, const T& v_px,
     y = y * m;
   }
   const Vec3<T> s_p(x, y, g.f_p_m);
-  // eq. 2.5–2.10 (t = −d / (s′·n) with d = −D_pl cos Φ_pl cos Θ_pl, thesis-errata.md).
+  // eq. 2.5–2.10 (t = −d / (s′·n) with d = −D_pl cos Φ_pl cos Θ_pl, docs/thesis-errata.md).
   if (!(s_p.dot(g.n) > T(0.0))) return false;
   T t;
   if (!ScreenHitT(Vec3<T>::Zero().eval(), s_p, g.n, g.lp[kDPl], g.curved ? g.ext[kKappaPl] : T(0.0), g.curved, &t)) {

@@ -125,21 +125,21 @@ double LensParamReportScale(int i) {
   return 1e6;
 }
 
-SpectralNodes EqualElectronNodes(const optics::Spectrum& lamp, const optics::QuantumEfficiency& qe, int per_channel) {
+SpectralNodes EqualElectronNodes(const Spectrum& lamp, const QuantumEfficiency& qe, int per_channel) {
   STARSIM_CHECK(per_channel >= 1);
   SpectralNodes nodes;
   std::array<double, 3> total{};
   for (int c = 0; c < 3; ++c) {
-    for (int i = 0; i < optics::WavelengthGrid::kCount; ++i) total[c] += lamp[i] * qe.channel[c][i];
+    for (int i = 0; i < WavelengthGrid::kCount; ++i) total[c] += lamp[i] * qe.channel[c][i];
   }
   STARSIM_CHECK(total[1] > 0);
   for (int c = 0; c < 3; ++c) {
     double acc = 0, sum_w = 0, sum_wl = 0;
     int bin = 0;
-    for (int i = 0; i < optics::WavelengthGrid::kCount && bin < per_channel; ++i) {
+    for (int i = 0; i < WavelengthGrid::kCount && bin < per_channel; ++i) {
       const double e = lamp[i] * qe.channel[c][i];
-      acc += e, sum_w += e, sum_wl += e * optics::WavelengthGrid::WavelengthNm(i);
-      if (acc >= total[c] * (bin + 1) / per_channel || i == optics::WavelengthGrid::kCount - 1) {
+      acc += e, sum_w += e, sum_wl += e * WavelengthGrid::WavelengthNm(i);
+      if (acc >= total[c] * (bin + 1) / per_channel || i == WavelengthGrid::kCount - 1) {
         nodes.wavelength_m[c].push_back(sum_w > 0 ? 1e-9 * sum_wl / sum_w : 550e-9);
         nodes.weight[c].push_back(sum_w / total[1]);
         sum_w = sum_wl = 0;

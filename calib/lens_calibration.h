@@ -42,7 +42,7 @@
 #include "calib/psf_survey.h"
 #include "detector/bayer.h"
 #include "optics/seidel.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 
 namespace starsim::calib {
 
@@ -60,7 +60,7 @@ struct SpectralNodes {
   std::array<std::vector<double>, 3> wavelength_m;
   std::array<std::vector<double>, 3> weight;  // sums to the channel's electrons / green's
 };
-SpectralNodes EqualElectronNodes(const optics::Spectrum& lamp_photons, const optics::QuantumEfficiency& qe,
+SpectralNodes EqualElectronNodes(const Spectrum& lamp_photons, const QuantumEfficiency& qe,
                                  int per_channel);
 
 // What is known about the rig and the lens by design (not fitted).

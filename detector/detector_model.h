@@ -38,7 +38,7 @@
 #include "core/image.h"
 #include "detector/bayer.h"
 #include "detector/frame.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 
 namespace starsim::detector {
 
@@ -76,7 +76,7 @@ struct DetectorParams {
   double prnu_fraction = 0.0067;       // rms of K(a,b) − 1
   double column_fpn_e = 0.0;           // rms of the fixed column offsets
   OpticalBlackBorder optical_black;
-  optics::QuantumEfficiency qe = optics::QuantumEfficiency::Default();
+  QuantumEfficiency qe = QuantumEfficiency::Default();
 
   // The same sensor with no fixed pattern (PRNU, DSNU, hot pixels, column
   // FPN): an ideal reference for tests of the temporal noise.

@@ -4,7 +4,7 @@
 // calibration needs (exposure, gain, temperature, Bayer phase, geometry). It
 // is the same type whether it came from the simulator or from a V4L2 camera;
 // calibration code never asks which. Synthetic frames carry their truth
-// beside them (sim/truth.h), never inside.
+// beside them (sim/truth_io.h, sim/frame_files.h), never inside.
 //
 // A frame may be a window (region of interest) of the sensor: origin_x_px /
 // origin_y_px give its top-left pixel on the full sensor grid, so the Bayer

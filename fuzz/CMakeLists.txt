@@ -21,7 +21,7 @@ endif()
 function(starsim_add_fuzzer name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
   add_executable(fuzz_${name} fuzz_${name}.cc ${ARG_SRCS})
-  target_include_directories(fuzz_${name} PRIVATE ${SRC} ${PROJECT_BINARY_DIR}/scenarios ${RANDOM123_INCLUDE_DIR})
+  target_include_directories(fuzz_${name} PRIVATE ${SRC} ${PROJECT_BINARY_DIR}/scenarios ${PROJECT_BINARY_DIR}/core/generated ${RANDOM123_INCLUDE_DIR})
   target_compile_options(fuzz_${name} PRIVATE ${FUZZ_FLAGS} $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${name} PRIVATE ${ARG_DEPS} Threads::Threads)
@@ -36,10 +36,10 @@ starsim_add_fuzzer(fits SRCS ${SRC}/detector/fits_io.cc ${SRC}/detector/bayer.cc
                    ${SRC}/core/atomic_file.cc DEPS PkgConfig::CFITSIO Eigen3::Eigen)
 starsim_add_fuzzer(sky_scenario
   SRCS ${SRC}/scenarios/scenario.cc ${SRC}/scenarios/camera_section.cc ${SRC}/scenarios/psf_section.cc
-       ${SRC}/scenarios/detector_section.cc ${PROJECT_BINARY_DIR}/scenarios/embedded_scenarios.cc
+       ${SRC}/scenarios/detector_section.cc ${SRC}/scenarios/output_section.cc ${PROJECT_BINARY_DIR}/scenarios/embedded_scenarios.cc
        ${SRC}/sim/catalog.cc ${SRC}/sim/embedded_catalog.S ${SRC}/sim/attitude.cc ${SRC}/detector/bayer.cc
        ${SRC}/detector/detector_model.cc ${SRC}/detector/flicker_noise.cc ${SRC}/optics/seidel.cc
-       ${SRC}/optics/spectrum.cc ${SRC}/optics/camera.cc ${SRC}/optics/distortion.cc ${SRC}/core/errors.cc
+       ${SRC}/core/spectrum.cc ${SRC}/optics/camera.cc ${SRC}/optics/distortion.cc ${SRC}/core/errors.cc
        ${SRC}/core/atomic_file.cc ${SRC}/core/batch_random.cc ${SRC}/core/random.cc ${SRC}/core/parallel.cc
   DEPS yaml-cpp Eigen3::Eigen PkgConfig::FFTW3 PkgConfig::FFTW3F)
 
@@ -58,5 +58,5 @@ function(starsim_add_linked_fuzzer name)
 endfunction()
 starsim_add_linked_fuzzer(exr starsim::detector)
 starsim_add_linked_fuzzer(png starsim::detector)
-starsim_add_linked_fuzzer(study_scenario starsim::scenarios)
-starsim_add_linked_fuzzer(study_records starsim::scenarios)
+starsim_add_linked_fuzzer(study_scenario starsim::studies)
+starsim_add_linked_fuzzer(study_records starsim::studies)

@@ -11,9 +11,10 @@
 
 #include "core/errors.h"
 #include "fuzz/fuzz_file.h"
-#include "scenarios/dataset.h"
-#include "scenarios/study.h"
-#include "scenarios/study_report.h"
+#include "studies/dataset.h"
+#include "studies/merge.h"
+#include "studies/study.h"
+#include "studies/study_report.h"
 
 namespace ss = starsim::scenarios;
 

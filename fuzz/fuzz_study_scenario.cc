@@ -8,17 +8,17 @@
 #include <string>
 
 #include "core/errors.h"
-#include "scenarios/dataset.h"
-#include "scenarios/study.h"
+#include "studies/dataset.h"
+#include "studies/study.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
     if (data[0] % 2 == 0) {
-      starsim::scenarios::ParseStudyScenario(text, "fuzz.yaml");
+      starsim::studies::ParseStudyScenario(text, "fuzz.yaml");
     } else {
-      starsim::scenarios::ParseDatasetScenario(text, "fuzz.yaml");
+      starsim::studies::ParseDatasetScenario(text, "fuzz.yaml");
     }
   } catch (const starsim::InputError&) {
   }

@@ -13,6 +13,8 @@
 // pixels of 2.2 µm, f = 12 mm, 6 mm aperture (F/2.0), FOV ≈ 26.7° x 20.2°.
 #pragma once
 
+#include <cmath>
+
 #include <limits>
 #include <optional>
 
@@ -54,6 +56,11 @@ class Camera {
   const Distortion& distortion() const { return distortion_; }
   double focal_length_px() const { return params_.focal_length_m / params_.pitch_m; }
   double f_number() const { return params_.focal_length_m / params_.aperture_diameter_m; }
+  // Area of the entrance pupil (unobscured), m².
+  double pupil_area_m2() const {
+    const double r = 0.5 * params_.aperture_diameter_m;
+    return M_PI * r * r;
+  }
   Eigen::Vector2d principal_point_px() const { return principal_px_; }
   // Full field of view along x and y through the principal point, radians.
   Eigen::Vector2d FieldOfViewRad() const;

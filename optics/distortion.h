@@ -17,7 +17,7 @@
 //        s      = s_opt + OA                        (2.25)
 //    so IdealFromDistorted is closed form and DistortedFromIdeal inverts it by
 //    Newton's method on the radius. The unit of r is left open by the thesis
-//    (thesis-errata.md); here it is normalised, as above.
+//    (docs/thesis-errata.md); here it is normalised, as above.
 //  * kBrownConrady (the OpenCV form): about the distortion centre, with
 //    normalised ideal (x, y), r² = x² + y²,
 //        x_d = x (1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2 x²)

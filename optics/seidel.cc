@@ -15,7 +15,6 @@
 namespace starsim::optics {
 namespace {
 
-constexpr double kSolarBv = 0.65;
 // Largest FFT the table build accepts; beyond it the aberrations are rejected.
 constexpr int kMaxGridN = 2048;
 constexpr size_t kMaxColours = 8;

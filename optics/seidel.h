@@ -41,7 +41,7 @@
 
 #include "optics/camera.h"
 #include "optics/psf.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 
 namespace starsim::optics {
 

@@ -27,7 +27,6 @@
 
 namespace starsim::scenarios {
 
-extern const char kDefaultSkyScenarioYaml[];
 extern const char kDetectorCalibrationScenarioYaml[];
 
 namespace {

@@ -16,14 +16,14 @@
 #include "core/plot.h"
 #include "detector/detector_model.h"
 #include "detector/fits_io.h"
-#include "scenarios/version.h"
+#include "core/version.h"
+#include "core/units.h"
 #include "sim/lab_patterns.h"
 #include "sim/lab_render.h"
 
 namespace starsim::scenarios {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / M_PI;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using Clock = std::chrono::steady_clock;
@@ -360,8 +360,7 @@ calib::LabFitOptions CoarseFitOptions(const LabScenario& sc, calib::LabModelKind
   o.initial[kFS] = 1.0;
   for (int i : {kSPx, kSPy, kSPz}) o.initial[static_cast<size_t>(i)] = std::round(truth[static_cast<size_t>(i)] * 100.0) / 100.0;
   o.initial[kDPl] = std::round(truth[kDPl] * 20.0) / 20.0;
-  constexpr double kDeg = M_PI / 180.0;
-  for (int i : {kPhiS, kThetaS, kPsiS, kPhiPl, kThetaPl}) o.initial[static_cast<size_t>(i)] = std::round(truth[static_cast<size_t>(i)] / kDeg) * kDeg;
+  for (int i : {kPhiS, kThetaS, kPsiS, kPhiPl, kThetaPl}) o.initial[static_cast<size_t>(i)] = std::round(truth[static_cast<size_t>(i)] / kRadPerDeg) * kRadPerDeg;
   o.initial[kOAx] = 0.5 * c.sensor_width_px;
   o.initial[kOAy] = 0.5 * c.sensor_height_px;
   o.initial[kK] = 0.0;

@@ -15,7 +15,8 @@
 #include "detector/fits_io.h"
 #include "detector/png_io.h"
 #include "scenarios/sections.h"
-#include "scenarios/version.h"
+#include "core/version.h"
+#include "core/units.h"
 #include "scenarios/yaml_section.h"
 #include "sim/lab_patterns.h"
 #include "sim/lab_render.h"
@@ -26,7 +27,6 @@ extern const char kDefaultLabScenarioYaml[];
 
 namespace {
 
-constexpr double kRadPerDeg = M_PI / 180.0;
 
 void ParseProjector(Section s, sim::ProjectorParams* p) {
   p->width_px = static_cast<int>(s.Integer("width_px", p->width_px, 1, 16384));
@@ -116,32 +116,17 @@ void ParsePattern(Section s, LabPatternSpec* p) {
                    "triangle_steps", "triangle_radius_fraction", "image", "value"});
 }
 
-void ParseLabOutput(Section s, LabScenario* sc) {
-  OutputSpec& o = sc->output;
-  o.prefix = s.String("prefix", o.prefix);
-  if (o.prefix.find('/') != std::string::npos) {
-    throw InputError(s.file(), "output.prefix", "must not contain '/'", o.prefix, "a file-name prefix");
-  }
-  if (s.Has("formats")) {
-    const auto formats = s.StringList("formats", {"fits", "exr", "png16", "preview", "truth", "projector"});
-    o.fits = o.exr = o.png16 = o.preview = o.truth = false;
-    sc->write_projector_images = false;
-    for (const auto& f : formats) {
-      o.fits |= f == "fits";
-      o.exr |= f == "exr";
-      o.png16 |= f == "png16";
-      o.preview |= f == "preview";
-      o.truth |= f == "truth";
-      sc->write_projector_images |= f == "projector";
-    }
-  }
-  s.RejectUnknown({"prefix", "formats"});
-}
 
-std::string FrameStem(const LabScenario& sc, int frame) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "_%04d", frame);
-  return sc.output.prefix + buf;
+// The preview's stretch and a circle at each point the sensor images.
+detector::PreviewOptions PreviewOf(const sim::LabRig& rig, const LabFramePlan& plan) {
+  detector::PreviewOptions preview;
+  preview.low_percentile = 1.0;
+  preview.high_percentile = 99.999;
+  for (const auto& p : plan.points_projector_px) {
+    const auto t = rig.TraceProjectorPoint(p);
+    if (t && t->on_detector) preview.markers.push_back({t->sensor_px.x(), t->sensor_px.y(), 12.0});
+  }
+  return preview;
 }
 
 Image<float> LoadProjectorImage(const LabScenario& sc) {
@@ -278,7 +263,7 @@ LabScenario ParseOnto(LabScenario sc, const std::string& yaml_text, const std::s
   ParseSensor(top.Child("sensor"), &sc.rig.sensor);
   ParseDetector(top.Child("detector"), &sc.detector);
   ParsePattern(top.Child("pattern"), &sc.pattern);
-  ParseLabOutput(top.Child("output"), &sc);
+  ParseOutput(top.Child("output"), &sc.output, OutputOf::kLabRig);
   top.RejectUnknown({"seed", "threads", "frames", "exposure_s", "samples_per_pixel", "projector", "screen", "sensor",
                      "detector", "pattern", "output"});
   YAML::Emitter emitter;
@@ -419,28 +404,15 @@ LabRunSummary RunLabScenario(const LabScenario& sc, const std::filesystem::path&
     fr.meta.camera_model = "starsim lab rig sensor";
     fr.meta.pitch_x_m = fr.meta.pitch_y_m = cam.pitch_m;
     fr.meta.extra["scenario_hash"] = LabScenarioHash(sc);
-    const std::string stem = FrameStem(sc, frame);
-    if (o.fits) detector::WriteFits(out_dir / (stem + ".fits"), fr);
-    if (o.exr) {
-      detector::WriteExr(out_dir / (stem + ".exr"), fr, {{"expected_e", &light_e}},
-                         {{"starsim_truth_json", TruthJson(sc, rig, frame).dump()}});
-    }
-    if (o.png16) detector::WritePng16(out_dir / (stem + ".png"), fr.dn);
-    if (o.preview) {
-      detector::PreviewOptions preview;
-      preview.low_percentile = 1.0;
-      preview.high_percentile = 99.999;
-      for (const auto& p : plans[f].points_projector_px) {
-        const auto t = rig.TraceProjectorPoint(p);
-        if (t && t->on_detector) preview.markers.push_back({t->sensor_px.x(), t->sensor_px.y(), 12.0});
-      }
-      detector::WritePreviewPng8(out_dir / (stem + "_preview.png"), fr.dn, preview);
-    }
-    if (o.truth) {
-      WriteTextAtomically(out_dir / (stem + "_truth.csv"), FormatTruthCsv(sc, rig, plans[f], frame));
-      WriteTextAtomically(out_dir / (stem + "_truth.json"), TruthJson(sc, rig, frame).dump(2) + "\n");
-    }
-    if (sc.write_projector_images) {
+    const std::string stem = sim::FrameStem(sc.output.prefix, static_cast<uint64_t>(frame));
+    sim::FrameFiles files;
+    files.frame = &fr;
+    files.exr_layers = {{"expected_e", &light_e}};
+    files.truth_json = TruthJson(sc, rig, frame);
+    if (o.preview) files.preview = PreviewOf(rig, plans[f]);
+    if (o.truth) files.truth_csv = FormatTruthCsv(sc, rig, plans[f], frame);
+    sim::WriteFrameFiles(out_dir, stem, files, o.formats());
+    if (o.projector) {
       Image<uint16_t> p16(values.width, values.height);
       for (int64_t i = 0; i < values.size(); ++i) p16.data[i] = static_cast<uint16_t>(std::lround(65535.0 * values.data[i]));
       detector::WritePng16(out_dir / (sc.output.prefix + "_projector" + stem.substr(sc.output.prefix.size()) + ".png"), p16);

@@ -57,7 +57,6 @@ struct LabScenario {
   detector::DetectorParams detector;
   LabPatternSpec pattern;
   OutputSpec output;
-  bool write_projector_images = false;
   std::string canonical_text;
 };
 

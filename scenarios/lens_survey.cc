@@ -11,13 +11,13 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "core/plot.h"
+#include "core/units.h"
 #include "detector/fits_io.h"
 #include "scenarios/yaml_section.h"
 
 namespace starsim::scenarios {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 constexpr double kHuge = 1e9;
 
 double Seconds(std::chrono::steady_clock::time_point t0) {
@@ -74,7 +74,7 @@ LensSurveyScenario ParseLensSurveyScenario(const std::string& text, const std::s
                      "wavelengths_per_channel", "green_electrons", "exposure_s"});
 
   Section plat = top.Child("platform");
-  r.platform_noise_rad = kDeg * plat.Number("noise_deg", r.platform_noise_rad / kDeg, 0, 1);
+  r.platform_noise_rad = kRadPerDeg * plat.Number("noise_deg", r.platform_noise_rad / kRadPerDeg, 0, 1);
   plat.RejectUnknown({"noise_deg"});
 
   Section scan = top.Child("scan");
@@ -85,9 +85,9 @@ LensSurveyScenario ParseLensSurveyScenario(const std::string& text, const std::s
   scan.RejectUnknown({"rings", "rolls", "off_axis_min_deg", "off_axis_max_deg"});
 
   Section mount = top.Child("detector_mount");
-  r.truth.phi_rad = kDeg * mount.Number("phi_deg", r.truth.phi_rad / kDeg, -5, 5);
-  r.truth.theta_rad = kDeg * mount.Number("theta_deg", r.truth.theta_rad / kDeg, -5, 5);
-  r.truth.psi_rad = kDeg * mount.Number("psi_deg", r.truth.psi_rad / kDeg, -30, 30);
+  r.truth.phi_rad = kRadPerDeg * mount.Number("phi_deg", r.truth.phi_rad / kRadPerDeg, -5, 5);
+  r.truth.theta_rad = kRadPerDeg * mount.Number("theta_deg", r.truth.theta_rad / kRadPerDeg, -5, 5);
+  r.truth.psi_rad = kRadPerDeg * mount.Number("psi_deg", r.truth.psi_rad / kRadPerDeg, -30, 30);
   r.truth.ix_m = 1e-6 * mount.Number("ix_um", r.truth.ix_m * 1e6, -5000, 5000);
   r.truth.iy_m = 1e-6 * mount.Number("iy_um", r.truth.iy_m * 1e6, -5000, 5000);
   r.truth.iz_m = 1e-6 * mount.Number("iz_um", r.truth.iz_m * 1e6, -500, 500);
@@ -177,7 +177,7 @@ std::vector<std::string> WriteLensReport(const std::string& dir, const std::stri
     };
     for (int i : {kW222, kW220, kW311}) check(i, 0.05, 0.02 * 550e-9);
     for (int i : {kW131, kW040}) check(i, 0.10, 0.0);
-    for (int i : {kPhiI, kThetaI}) check(i, 0.0, 0.01 * kDeg);
+    for (int i : {kPhiI, kThetaI}) check(i, 0.0, 0.01 * kRadPerDeg);
   }
   // recovered.csv and the Markdown table.
   std::string csv = "parameter,unit,truth,recovered,sigma,error_over_sigma,variance_inflation_ok\n";
@@ -288,8 +288,8 @@ LensSurveySummary RunLensSurvey(const LensSurveyScenario& sc, const std::string&
     std::string angles = "# commanded platform joint angles (deg) of each survey frame\nname,roll_deg,pitch_deg,yaw_deg\n";
     for (const auto& img : images) {
       detector::WriteFits(frames + "/" + img.name + ".fits", img.frame);
-      angles += img.name + "," + Fmt("%.9f", img.commanded.roll_rad / kDeg) + "," + Fmt("%.9f", img.commanded.pitch_rad / kDeg) +
-                "," + Fmt("%.9f", img.commanded.yaw_rad / kDeg) + "\n";
+      angles += img.name + "," + Fmt("%.9f", img.commanded.roll_rad / kRadPerDeg) + "," + Fmt("%.9f", img.commanded.pitch_rad / kRadPerDeg) +
+                "," + Fmt("%.9f", img.commanded.yaw_rad / kRadPerDeg) + "\n";
     }
     WriteTextAtomically(out_dir + "/angles.csv", angles);
   }

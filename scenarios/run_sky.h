@@ -19,6 +19,7 @@
 #include "sim/catalog.h"
 #include "sim/sky_renderer.h"
 #include "sim/star_index.h"
+#include "sim/truth_io.h"
 
 namespace starsim::scenarios {
 
@@ -44,7 +45,8 @@ class SkyPipeline {
   // A frame of another scene (a dataset's smear, false stars...) under this
   // pipeline's camera, numbered frame_index, noise keyed by (seed, trial, frame_index).
   sim::SkyFrame RenderScene(const sim::SkyScene& scene, uint64_t trial, uint64_t frame_index, int threads) const;
-  void WriteFrame(const sim::SkyFrame& frame, const std::filesystem::path& out_dir) const;
+  // Writes the frame's files (sim/frame_files.h); returns their names.
+  std::vector<std::string> WriteFrame(const sim::SkyFrame& frame, const std::filesystem::path& out_dir) const;
 
   const sim::Catalog& catalog() const { return catalog_->catalog; }
   const sim::SkyRenderer& renderer() const { return *renderer_; }
@@ -55,6 +57,9 @@ class SkyPipeline {
   sim::SkyScene scene() const { return scene_; }
 
  private:
+  sim::SkyTruthContext TruthContext() const;
+  detector::PreviewOptions PreviewOf(const sim::SkyFrame& frame) const;
+
   SkyScenario scenario_;
   std::shared_ptr<const SkyCatalog> catalog_;
   optics::Camera camera_;

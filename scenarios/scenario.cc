@@ -12,36 +12,15 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/hash.h"
+#include "core/units.h"
 #include "scenarios/sections.h"
 
 namespace starsim::scenarios {
 
-extern const char kDefaultSkyScenarioYaml[];
 
 namespace {
 
-constexpr double kRadPerDeg = M_PI / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-void ParseOutput(Section s, OutputSpec* o) {
-  o->prefix = s.String("prefix", o->prefix);
-  if (o->prefix.find('/') != std::string::npos) {
-    throw InputError(s.file(), "output.prefix", "must not contain '/'", o->prefix, "a file-name prefix");
-  }
-  if (s.Has("formats")) {
-    const auto formats = s.StringList("formats", {"fits", "exr", "png16", "preview", "truth"});
-    o->fits = o->exr = o->png16 = o->preview = o->truth = false;
-    for (const auto& f : formats) {
-      if (f == "fits") o->fits = true;
-      if (f == "exr") o->exr = true;
-      if (f == "png16") o->png16 = true;
-      if (f == "preview") o->preview = true;
-      if (f == "truth") o->truth = true;
-    }
-  }
-  o->preview_markers = s.Choice("preview_markers", "true", {"true", "false"}) == "true";
-  s.RejectUnknown({"prefix", "formats", "preview_markers"});
-}
 
 }  // namespace
 
@@ -87,7 +66,7 @@ SkyScenario ParseSkyScenario(const std::string& yaml_text, const std::string& so
   ParseCamera(top.Child("camera"), &sc.camera);
   ParsePsf(top.Child("psf"), &sc.psf);
   ParseDetector(top.Child("detector"), &sc.detector);
-  ParseOutput(top.Child("output"), &sc.output);
+  ParseOutput(top.Child("output"), &sc.output, OutputOf::kSky);
 
   const auto window = top.NumberList("window_px", 4, 0.0, 65536.0);
   if (!window.empty()) {

@@ -4,7 +4,8 @@
 #pragma once
 
 #include "detector/detector_model.h"
-#include "scenarios/scenario.h"
+#include "optics/camera.h"
+#include "scenarios/section_specs.h"
 #include "scenarios/yaml_section.h"
 
 namespace starsim::scenarios {
@@ -14,5 +15,9 @@ void ParseCamera(Section s, optics::CameraParams* c);                           
 optics::DistortionParams ParseDistortion(Section d, const optics::DistortionParams& current);  // camera_section.cc
 void ParsePsf(Section s, PsfSpec* p);                           // psf_section.cc
 void ParseDetector(Section s, detector::DetectorParams* d);     // detector_section.cc
+// The output section of a sky scenario, or of a lab rig (which adds the
+// "projector" format and has no preview markers).
+enum class OutputOf { kSky, kLabRig };
+void ParseOutput(Section s, OutputSpec* o, OutputOf kind);     // output_section.cc
 
 }  // namespace starsim::scenarios

@@ -8,7 +8,7 @@ export DEBIAN_FRONTEND=noninteractive
 PACKAGES=(
   # toolchain
   build-essential cmake pkg-config git ca-certificates
-  # libraries (DEVELOPERS.md required stack + the ones that serve)
+  # libraries (docs/design.md required stack + the ones that serve)
   libeigen3-dev libopenexr-dev libembree-dev libceres-dev libgtest-dev libgmock-dev
   libcfitsio-dev libpng-dev libyaml-cpp-dev nlohmann-json3-dev librandom123-dev
   libcli11-dev libbenchmark-dev libfftw3-dev

@@ -16,7 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CI_TESTS=(core/random_test core/batch_random_test detector/file_io_test detector/pixel_format_test
-  detector/v4l2_capture_test sim/catalog_test scenarios/scenario_test scenarios/study_test scenarios/determinism_test
+  detector/v4l2_capture_test sim/catalog_test scenarios/scenario_test studies/study_test scenarios/determinism_test
   bad_inputs/bad_input_test bad_inputs/full_disk_test)
 targets=()
 filter=()

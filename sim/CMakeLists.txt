@@ -1,7 +1,7 @@
 starsim_add_library(sim
-  SRCS catalog.cc star_index.cc embedded_catalog.S attitude.cc wcs.cc sky_renderer.cc truth_io.cc lab_rig.cc lab_render.cc lab_patterns.cc lens_rig.cc
+  SRCS catalog.cc star_index.cc embedded_catalog.S attitude.cc wcs.cc sky_renderer.cc truth_io.cc frame_files.cc lab_rig.cc lab_render.cc lab_patterns.cc lens_rig.cc
   PUBLIC_DEPS starsim::core starsim::optics starsim::detector Eigen3::Eigen
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json)
 # The embedded catalog is assembled into the library with .incbin.
 set_source_files_properties(embedded_catalog.S PROPERTIES
   OBJECT_DEPENDS ${PROJECT_SOURCE_DIR}/data/hipparcos_v8_j2000.csv

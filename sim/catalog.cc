@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/units.h"
 
 // The bytes of data/hipparcos_v8_j2000.csv, linked in by sim/embedded_catalog.S.
 extern "C" const char starsim_embedded_catalog_begin[];
@@ -50,8 +51,6 @@ int SplitFields(std::string_view line, char sep, std::array<std::string_view, N>
 }
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
-constexpr double kRadPerMas = kRadPerDeg / 3.6e6;
 // hip_main.dat positions are at epoch J1991.25; J2000.0 is 8.75 Julian years later.
 constexpr double kHipMainToJ2000Yr = 8.75;
 

@@ -15,7 +15,7 @@
 
 namespace starsim::sim {
 
-// A bivariate-normal star spot, eq. 2.30–2.32 (thesis-errata.md: exp(·), one
+// A bivariate-normal star spot, eq. 2.30–2.32 (docs/thesis-errata.md: exp(·), one
 // σ for both axes and a correlation ρ = V_yx / σ²).
 struct BvnSpot {
   Eigen::Vector2d centre_px;
@@ -44,7 +44,7 @@ Image<float> DrawBvnSpots(int width_px, int height_px, const std::vector<BvnSpot
 // The pixel integral of eq. 2.30 over [x0, x1) × [y0, y1).
 double BvnPixelIntegral(const BvnSpot& spot, double x0, double x1, double y0, double y1);
 
-// Table 2.2 grids (thesis-errata.md: columns × rows 8 × 6, 12 × 9, 16 × 12,
+// Table 2.2 grids (docs/thesis-errata.md: columns × rows 8 × 6, 12 × 9, 16 × 12,
 // 20 × 15 for the 4:3 projector), uniformly spaced so that the outer points
 // span `span` (0.8) of the width and height, centred. Row-major order.
 std::vector<Eigen::Vector2d> GridPoints(int width_px, int height_px, int columns, int rows, double span = 0.8);

@@ -10,7 +10,7 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "detector/bayer.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 
 namespace starsim::sim {
 namespace {
@@ -160,15 +160,15 @@ SampleSets MakeSampleSets(int n, uint64_t key, float aperture_r) {
 LabRenderer::LabRenderer(const LabRig& rig, const detector::DetectorParams& detector)
     : rig_(rig), detector_(detector) {
   // Lamp photon spectrum: a blackbody in the 400–700 nm band (UV/IR filtered).
-  optics::Spectrum n = optics::BlackbodyPhotonShape(rig.params().projector.color_temperature_k);
-  optics::Spectrum energy{};
-  for (int i = 0; i < optics::WavelengthGrid::kCount; ++i) {
-    const double wl = optics::WavelengthGrid::WavelengthNm(i);
+  Spectrum n = BlackbodyPhotonShape(rig.params().projector.color_temperature_k);
+  Spectrum energy{};
+  for (int i = 0; i < WavelengthGrid::kCount; ++i) {
+    const double wl = WavelengthGrid::WavelengthNm(i);
     if (wl < 400.0 || wl > 700.0) n[i] = 0.0;
     energy[i] = kPlanckJs * kLightMs / (wl * 1e-9);
   }
-  const double joules = optics::IntegrateProduct(n, energy);
-  for (int c = 0; c < 3; ++c) e_per_j_[c] = optics::IntegrateProduct(n, detector.qe.channel[c]) / joules;
+  const double joules = IntegrateProduct(n, energy);
+  for (int c = 0; c < 3; ++c) e_per_j_[c] = IntegrateProduct(n, detector.qe.channel[c]) / joules;
 }
 
 double LabRenderer::AnalyticScreenRadiance(const Eigen::Vector3d& x, const Eigen::Vector3d& normal) const {

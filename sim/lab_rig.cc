@@ -8,11 +8,11 @@
 #include <limits>
 
 #include "core/errors.h"
+#include "core/units.h"
 
 namespace starsim::sim {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / M_PI;
 
 std::string Deg(double rad) { return FormatValue(rad * kDegPerRad); }
 

@@ -79,21 +79,21 @@ void ValidateLensRigConfig(const LensRigConfig& c, const std::string& s) {
 }
 
 LensRig::LensRig(const LensRigConfig& config)
-    : config_(config), detector_(config.detector), lamp_(optics::BlackbodyPhotonShape(config.lamp_temperature_k)) {
+    : config_(config), detector_(config.detector), lamp_(BlackbodyPhotonShape(config.lamp_temperature_k)) {
   // Equal-electron bins of lamp × QE per channel; weights per green electron.
   const auto& qe = config_.detector.qe;
   std::array<double, 3> total{};
   for (int c = 0; c < 3; ++c) {
-    for (int i = 0; i < optics::WavelengthGrid::kCount; ++i) total[c] += lamp_[i] * qe.channel[c][i];
+    for (int i = 0; i < WavelengthGrid::kCount; ++i) total[c] += lamp_[i] * qe.channel[c][i];
   }
   const int k_nodes = config_.wavelengths_per_channel;
   for (int c = 0; c < 3; ++c) {
     double acc = 0, sum_e = 0, sum_el = 0;
     int bin = 0;
-    for (int i = 0; i < optics::WavelengthGrid::kCount && bin < k_nodes; ++i) {
+    for (int i = 0; i < WavelengthGrid::kCount && bin < k_nodes; ++i) {
       const double e = lamp_[i] * qe.channel[c][i];
-      acc += e, sum_e += e, sum_el += e * optics::WavelengthGrid::WavelengthNm(i);
-      if (acc >= total[c] * (bin + 1) / k_nodes || i == optics::WavelengthGrid::kCount - 1) {
+      acc += e, sum_e += e, sum_el += e * WavelengthGrid::WavelengthNm(i);
+      if (acc >= total[c] * (bin + 1) / k_nodes || i == WavelengthGrid::kCount - 1) {
         wavelength_m_[c].push_back(sum_e > 0 ? 1e-9 * sum_el / sum_e : 550e-9);
         weight_[c].push_back(sum_e / total[1]);
         sum_e = sum_el = 0;

@@ -31,7 +31,7 @@
 #include "detector/detector_model.h"
 #include "detector/frame.h"
 #include "optics/seidel.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 
 namespace starsim::sim {
 
@@ -101,12 +101,12 @@ class LensRig {
   // The lamp's equal-electron nodes per channel (wavelength m, weight per green electron).
   const std::array<std::vector<double>, 3>& node_wavelength_m() const { return wavelength_m_; }
   const std::array<std::vector<double>, 3>& node_weight() const { return weight_; }
-  const optics::Spectrum& lamp() const { return lamp_; }
+  const Spectrum& lamp() const { return lamp_; }
 
  private:
   LensRigConfig config_;
   detector::DetectorModel detector_;
-  optics::Spectrum lamp_;
+  Spectrum lamp_;
   std::array<std::vector<double>, 3> wavelength_m_, weight_;
 };
 

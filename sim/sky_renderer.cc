@@ -5,21 +5,10 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
+#include "core/units.h"
 
 namespace starsim::sim {
-namespace {
-
-constexpr double kArcsecPerRad = 180.0 / M_PI * 3600.0;
-constexpr double kSolarBv = 0.65;
-
-double PupilAreaM2(const optics::Camera& camera) {
-  const double r = 0.5 * camera.params().aperture_diameter_m;
-  return M_PI * r * r;
-}
-
-}  // namespace
-
 SkyRenderer::SkyRenderer(const Catalog& catalog, const StarIndex& index, const optics::Camera& camera,
                          const optics::Psf& psf, const detector::DetectorModel& detector)
     : catalog_(catalog), index_(index), camera_(camera), psf_(psf), detector_(detector) {}
@@ -27,8 +16,8 @@ SkyRenderer::SkyRenderer(const Catalog& catalog, const StarIndex& index, const o
 std::array<double, 3> SkyRenderer::RatePerS(int i) const {
   if (rate_table_) return (*rate_table_)[static_cast<size_t>(i)];
   const Star& star = catalog_.stars[i];
-  return optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(star.v_mag, star.b_v), detector_.params().qe,
-                                        PupilAreaM2(camera_), camera_.params().optics_transmission);
+  return ElectronRatePerChannel(StarPhotonIrradiance(star.v_mag, star.b_v), detector_.params().qe,
+                                        camera_.pupil_area_m2(), camera_.params().optics_transmission);
 }
 
 std::vector<std::array<double, 3>> SkyRenderer::ElectronRateTable(int threads) const {
@@ -92,7 +81,7 @@ std::vector<SkyRenderer::Candidate> SkyRenderer::Candidates(const SkyScene& scen
   // A bound on the smear (small angles; 1.5× for the projection's off-axis stretch).
   const double motion_px = moving ? 1.5 * scene.rate_sensor_rad_per_s.norm() * span_s * camera_.focal_length_px() + 1.0 : 0.0;
   std::vector<StarTruth> truths = ProjectStars(scene, support_px + motion_px);
-  const double pupil_m2 = PupilAreaM2(camera_);
+  const double pupil_m2 = camera_.pupil_area_m2();
   const Eigen::Matrix3d& R = scene.attitude.R_sensor_from_icrs();
   for (size_t k = 0; k < scene.extra_sources.size(); ++k) {
     const ExtraSource& src = scene.extra_sources[k];
@@ -104,7 +93,7 @@ std::vector<SkyRenderer::Candidate> SkyRenderer::Candidates(const SkyScene& scen
     t.x_px = t.ideal_x_px = p->x();
     t.y_px = t.ideal_y_px = p->y();
     t.centroid_x_px = t.centroid_y_px = std::numeric_limits<double>::quiet_NaN();
-    const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(src.v_mag, src.b_v),
+    const auto rate = ElectronRatePerChannel(StarPhotonIrradiance(src.v_mag, src.b_v),
                                                      detector_.params().qe, pupil_m2, camera_.params().optics_transmission);
     for (int c = 0; c < 3; ++c) t.expected_e[c] = rate[c] * scene.exposure_s;
     truths.push_back(t);
@@ -216,8 +205,8 @@ std::array<double, 3> SkyRenderer::SkyElectronsPerPixel(const SkyScene& scene) c
   if (!std::isfinite(scene.sky_background_vmag_per_arcsec2)) return out;
   const double pixel_arcsec2 = std::pow(camera_.params().pitch_m / camera_.params().focal_length_m * kArcsecPerRad, 2);
   const double vmag_per_px = scene.sky_background_vmag_per_arcsec2 - 2.5 * std::log10(pixel_arcsec2);
-  const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(vmag_per_px, kSolarBv), detector_.params().qe,
-                                                   PupilAreaM2(camera_), camera_.params().optics_transmission);
+  const auto rate = ElectronRatePerChannel(StarPhotonIrradiance(vmag_per_px, kSolarBv), detector_.params().qe,
+                                                   camera_.pupil_area_m2(), camera_.params().optics_transmission);
   for (int c = 0; c < 3; ++c) out[c] = rate[c] * scene.exposure_s;
   return out;
 }

@@ -5,6 +5,9 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "core/version.h"
+#include "core/units.h"
+#include "detector/bayer.h"
 
 namespace starsim::sim {
 
@@ -45,5 +48,48 @@ void WriteTruthCsv(const std::filesystem::path& path, const Catalog& catalog,
                    const std::vector<std::string>& extra_header_lines) {
   WriteTextAtomically(path, FormatTruthCsv(catalog, stars, extra_header_lines));
 }
+
+nlohmann::json SkyTruthJson(const SkyTruthContext& c, const SkyFrame& f, const WcsSummary& wcs) {
+  const Attitude& attitude = *c.attitude;
+  const Eigen::Quaterniond q = attitude.q_sensor_from_icrs();
+  double ra, dec, roll;
+  attitude.ToRaDecRoll(&ra, &dec, &roll);
+  const auto& cam = *c.camera;
+  const auto& det = *c.detector;
+  nlohmann::json j;
+  j["software"] = {{"name", "starsim"}, {"version", kVersion}, {"git", kGitDescribe}};
+  j["scenario"] = {{"source", c.scenario_source}, {"hash_fnv1a64", c.scenario_hash}, {"seed", c.seed},
+                   {"frame", f.frame.meta.frame_index}};
+  j["catalog"] = {{"name", c.catalog->name}, {"epoch", c.catalog->epoch}, {"frame", "ICRS"},
+                  {"source", c.catalog->source_path}, {"stars_on_detector", f.stars.size()}};
+  j["attitude"] = {{"q_sensor_from_icrs_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                   {"quaternion_convention", "Hamilton, scalar first; u_sensor = q u_icrs q*"},
+                   {"boresight_ra_deg", ra * kDegPerRad}, {"boresight_dec_deg", dec * kDegPerRad},
+                   {"roll_deg", roll * kDegPerRad},
+                   {"roll_convention", "angle of image +y (down the rows) from celestial north through east"}};
+  j["camera"] = {{"width_px", cam.width_px}, {"height_px", cam.height_px}, {"pitch_m", cam.pitch_m},
+                 {"focal_length_m", cam.focal_length_m}, {"aperture_diameter_m", cam.aperture_diameter_m},
+                 {"principal_point_px", {cam.principal_x_px, cam.principal_y_px}},
+                 {"optics_transmission", cam.optics_transmission},
+                 {"distortion", {{"model", static_cast<int>(cam.distortion.model)}, {"k", cam.distortion.k},
+                                 {"k1", cam.distortion.k1}, {"k2", cam.distortion.k2}, {"k3", cam.distortion.k3},
+                                 {"p1", cam.distortion.p1}, {"p2", cam.distortion.p2},
+                                 {"center_px", {cam.distortion.center_x_px, cam.distortion.center_y_px}},
+                                 {"radius_unit", "distance / focal length in pixels"}}}};
+  j["detector"] = {{"bayer", detector::BayerPatternName(det.bayer)}, {"adc_bits", det.adc_bits},
+                   {"gain_dn_per_e", det.gain_dn_per_e}, {"full_well_e", det.full_well_e},
+                   {"black_level_dn", det.black_level_dn}, {"read_noise_e", det.read_noise_e},
+                   {"dark_current_e_per_s", det.dark_current_e_per_s}, {"temperature_c", det.temperature_c}};
+  j["psf"] = c.psf;
+  j["exposure_s"] = c.exposure_s;
+  j["sky_background_e_per_px"] = f.sky_e_per_px;
+  j["window_px"] = {f.frame.meta.origin_x_px, f.frame.meta.origin_y_px, f.frame.width(), f.frame.height()};
+  j["pixel_convention"] = "continuous; centre of pixel (i, j) at (i + 0.5, j + 0.5); FITS = +0.5";
+  j["wcs"] = {{"sip", wcs.sip}, {"sip_order", wcs.sip_order},
+              {"max_forward_residual_px", wcs.max_forward_residual_px},
+              {"max_inverse_residual_px", wcs.max_inverse_residual_px}};
+  return j;
+}
+
 
 }  // namespace starsim::sim

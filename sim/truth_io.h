@@ -1,4 +1,5 @@
-// Truth files beside each synthetic frame (sim/truth_io.h).
+// Truth files beside each synthetic sky frame (sim/truth_io.h): the CSV of
+// its stars and the JSON of its attitude, camera, detector and provenance.
 //
 // The truth CSV has '#' comment lines (read with pandas.read_csv(path,
 // comment='#')) stating the catalog, its epoch and the pixel convention, then
@@ -15,8 +16,14 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "detector/detector_model.h"
+#include "optics/camera.h"
+#include "sim/attitude.h"
 #include "sim/catalog.h"
 #include "sim/sky_renderer.h"
+#include "sim/wcs.h"
 
 namespace starsim::sim {
 
@@ -26,5 +33,22 @@ std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>&
 void WriteTruthCsv(const std::filesystem::path& path, const Catalog& catalog,
                    const std::vector<StarTruth>& stars,
                    const std::vector<std::string>& extra_header_lines);
+
+// What a sky frame's truth JSON records beside the frame itself; pointers
+// are not owned.
+struct SkyTruthContext {
+  std::string scenario_source, scenario_hash;
+  uint64_t seed = 0;
+  const Catalog* catalog = nullptr;
+  const Attitude* attitude = nullptr;
+  const optics::CameraParams* camera = nullptr;
+  const detector::DetectorParams* detector = nullptr;
+  nlohmann::json psf;  // the lens model and its parameters
+  double exposure_s = 0.0;
+};
+
+// The truth JSON: software, scenario, catalog, attitude (quaternion and
+// RA/Dec/roll), camera, detector, PSF, exposure, window and WCS fit.
+nlohmann::json SkyTruthJson(const SkyTruthContext& context, const SkyFrame& frame, const WcsSummary& wcs);
 
 }  // namespace starsim::sim

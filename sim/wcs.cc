@@ -1,3 +1,4 @@
+#include "core/units.h"
 #include "sim/wcs.h"
 
 #include <cmath>
@@ -8,7 +9,6 @@
 namespace starsim::sim {
 namespace {
 
-constexpr double kDegPerRad = 180.0 / M_PI;
 
 struct Term {
   int p, q;

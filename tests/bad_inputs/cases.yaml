@@ -3304,7 +3304,7 @@
   file: |
     kind: {a: 1}
   status: 2
-  stderr: '{dir}/input.yaml: kind: must be a plain name (accepted: sky, lab, detector-calibration, lens-survey, study, dataset)'
+  stderr: '{dir}/input.yaml: kind: must be a plain name (accepted: sky, detector-calibration, lens-survey, study, dataset (or a lab rig file))'
 - name: detector_calibration_sky_key_not_scalar
   args: run {file} -o {dir}/out
   file: |

@@ -265,7 +265,7 @@ TEST(CentroidAccuracy, AnalyticSCurveMatchesFourierSeriesForWideWindows) {
       EXPECT_NEAR(AnalyticMomentBiasPx(ph, sigma, 12), AnalyticMomentBiasInfinitePx(ph, sigma), 1e-6);
     }
   }
-  // calibration-anchors.md 5.2 table: σ = 1.0, 5×5 window, max |bias| = 0.055 px.
+  // docs/references.md, the S-curve bias: σ = 1.0, 5×5 window, max |bias| = 0.055 px.
   double worst = 0;
   for (double ph = 0; ph <= 0.5; ph += 0.001) worst = std::max(worst, std::fabs(AnalyticMomentBiasPx(ph, 1.0, 2)));
   EXPECT_NEAR(worst, 0.055, 0.0015);

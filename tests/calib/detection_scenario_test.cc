@@ -12,7 +12,7 @@
 
 #include "calib/cramer_rao.h"
 #include "calib/detection.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 #include "scenarios/run_sky.h"
 #include "scenarios/scenario.h"
 
@@ -25,7 +25,7 @@ TEST(DetectionOnDefaultScenario, CompleteAboveSnr10AndFewFalse) {
   sc.threads = 1;
   const scenarios::SkyPipeline pipe(sc);
   // The scenario's PSF, rebuilt for the bound (the Gaussian defocus model of scenarios/run_sky.cc).
-  const auto wl = optics::EffectiveWavelengthNm(optics::StarPhotonIrradiance(0.0, 0.65), sc.detector.qe);
+  const auto wl = starsim::EffectiveWavelengthNm(starsim::StarPhotonIrradiance(0.0, 0.65), sc.detector.qe);
   const optics::GaussianPsf psf(optics::GaussianPsfFromDefocus(sc.psf.defocus_m, pipe.camera().f_number(),
                                                                pipe.camera().params().pitch_m, wl, sc.psf.extra_sigma_px));
   const int frames = 8, margin = 5;

@@ -18,13 +18,13 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "core/units.h"
 #include "detector/fits_io.h"
 #include "scenarios/lab_calibrate.h"
 
 namespace starsim::calib {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 LabFitParams DefaultRigTruth() { return CombineLabParams(ExampleLabParams()); }
 
@@ -67,7 +67,7 @@ LabFitOptions CoarseOptions(LabModelKind kind, const LabFitParams& truth, const 
   o.initial[kFS] = 1.0;
   for (int i : {kSPx, kSPy, kSPz}) o.initial[i] = std::round(truth[i] * 100.0) / 100.0 + 0.007;
   o.initial[kDPl] = std::round(truth[kDPl] * 20.0) / 20.0;
-  for (int i : {kPhiS, kThetaS, kPsiS, kPhiPl, kThetaPl}) o.initial[i] = std::round(truth[i] / kDeg) * kDeg + 0.6 * kDeg;
+  for (int i : {kPhiS, kThetaS, kPsiS, kPhiPl, kThetaPl}) o.initial[i] = std::round(truth[i] / kRadPerDeg) * kRadPerDeg + 0.6 * kRadPerDeg;
   o.initial[kOAx] = 0.5 * c.sensor_width_px;
   o.initial[kOAy] = 0.5 * c.sensor_height_px;
   o.initial[kK] = 0.0;
@@ -140,8 +140,8 @@ TEST(LabCalibration, PerturbedRigsRecoverIdentifiableParametersWithinThreeSigma)
     truth[kSPx] += u(0.03);
     truth[kSPy] += u(0.03);
     truth[kSPz] += u(0.03);
-    for (int i : {kPhiS, kThetaS, kPsiS}) truth[i] += u(1.0 * kDeg);
-    for (int i : {kPhiPl, kThetaPl}) truth[i] += u(2.0 * kDeg);
+    for (int i : {kPhiS, kThetaS, kPsiS}) truth[i] += u(1.0 * kRadPerDeg);
+    for (int i : {kPhiPl, kThetaPl}) truth[i] += u(2.0 * kRadPerDeg);
     truth[kDPl] += u(0.1);
     truth[kOAx] += u(40);
     truth[kOAy] += u(40);

@@ -1,6 +1,7 @@
 // The thesis lab model (calib/lab_model.h) against a literal (ρ, θ)
 // implementation of eq. 2.1–2.20, closed-form limits, its own inverse, the
 // optics/ distortion and the scale gauge S_P, D_pl.
+#include "core/units.h"
 #include "calib/lab_model.h"
 
 #include <cmath>
@@ -14,7 +15,6 @@
 namespace starsim::calib {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 LabParams ThesisLikeRig() {
   LabParams lp = ExampleLabParams();
@@ -101,7 +101,7 @@ TEST(LabModel, KeystoneFromAScreenTilt) {
   LabParams lp{};
   lp[kFP] = lp[kFS] = 1.0;
   lp[kDPl] = 1.5;
-  lp[kThetaPl] = 10 * kDeg;
+  lp[kThetaPl] = 10 * kRadPerDeg;
   Eigen::Vector2d lt, lb, rt, rb;
   ASSERT_TRUE(ForwardIdealSensorPx(lp, c, {0, 0}, &lt));
   ASSERT_TRUE(ForwardIdealSensorPx(lp, c, {0, 768}, &lb));
@@ -161,7 +161,7 @@ TEST(LabModel, InverseUndoesForward) {
 }
 
 TEST(LabModel, ScaleOfSensorPositionAndScreenDistanceIsUnobservable) {
-  // thesis-errata.md: scaling S_P and D_pl together leaves every sensor
+  // docs/thesis-errata.md: scaling S_P and D_pl together leaves every sensor
   // position unchanged (a similarity about the projector pinhole), so the
   // derivative along (S_P, D_pl) is zero. Checked with Ceres jets, which the
   // issue-7 fit will use.
@@ -203,7 +203,7 @@ TEST(LabModel, RejectsImpossibleParameters) {
   // A ray parallel to or away from a screen tilted past the projection cone.
   const LabModelConstants c;
   lp = ThesisLikeRig();
-  lp[kThetaPl] = 89.5 * kDeg;
+  lp[kThetaPl] = 89.5 * kRadPerDeg;
   Eigen::Vector2d s;
   EXPECT_FALSE(ForwardIdealSensorPx(lp, c, {0.0, 384.0}, &s));
 }

@@ -15,7 +15,7 @@
 #include "core/random.h"
 #include "detector/frame.h"
 #include "optics/psf.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
 
 namespace starsim::calib::testing {
 
@@ -38,16 +38,16 @@ struct SynthCamera {
 // defocus at F/2 plus diffraction), solar-colour star and sky at 22 V
 // mag/arcsec² plus 12 e⁻ of dark current in 1 s.
 inline std::array<optics::BivariateNormal, 3> DefaultPsfShape() {
-  const auto wl = optics::EffectiveWavelengthNm(optics::StarPhotonIrradiance(0.0, 0.65),
-                                                optics::QuantumEfficiency::Default());
+  const auto wl = starsim::EffectiveWavelengthNm(starsim::StarPhotonIrradiance(0.0, 0.65),
+                                                starsim::QuantumEfficiency::Default());
   return optics::GaussianPsfFromDefocus(20e-6, 2.0, 2.2e-6, wl, 0.0);
 }
 
 // Electrons per channel for a solar-colour star of V magnitude in 1 s.
 inline std::array<double, 3> DefaultStarElectrons(double v_mag) {
   const double area = M_PI * 3e-3 * 3e-3;
-  return optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(v_mag, 0.65),
-                                        optics::QuantumEfficiency::Default(), area, 0.85);
+  return starsim::ElectronRatePerChannel(starsim::StarPhotonIrradiance(v_mag, 0.65),
+                                        starsim::QuantumEfficiency::Default(), area, 0.85);
 }
 
 inline std::array<double, 3> DefaultBackgroundElectrons() {

@@ -1,4 +1,5 @@
 // Attitude conventions and round trips.
+#include "core/units.h"
 #include "sim/attitude.h"
 
 #include <cmath>
@@ -9,11 +10,10 @@
 namespace starsim::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 TEST(Attitude, BoresightIsRaDec) {
-  const Attitude a = Attitude::FromRaDecRoll(83.8 * kDeg, -1.0 * kDeg, 30 * kDeg);
-  EXPECT_LT((a.boresight_icrs() - UnitVectorFromRaDec(83.8 * kDeg, -1.0 * kDeg)).norm(), 1e-15);
+  const Attitude a = Attitude::FromRaDecRoll(83.8 * kRadPerDeg, -1.0 * kRadPerDeg, 30 * kRadPerDeg);
+  EXPECT_LT((a.boresight_icrs() - UnitVectorFromRaDec(83.8 * kRadPerDeg, -1.0 * kRadPerDeg)).norm(), 1e-15);
   // The boresight maps to +z in the sensor frame.
   EXPECT_LT((a.R_sensor_from_icrs() * a.boresight_icrs() - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
 }
@@ -24,7 +24,7 @@ TEST(Attitude, RollZeroPutsNorthDownTheRowsAndEastAlongX) {
   EXPECT_LT((a.R_sensor_from_icrs() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
   EXPECT_LT((a.R_sensor_from_icrs() * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitX()).norm(), 1e-15);
   // Roll 90°: +y points east.
-  const Attitude b = Attitude::FromRaDecRoll(0.0, 0.0, 90 * kDeg);
+  const Attitude b = Attitude::FromRaDecRoll(0.0, 0.0, 90 * kRadPerDeg);
   EXPECT_LT((b.R_sensor_from_icrs() * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
 }
 

@@ -25,6 +25,7 @@
 
 #include "core/errors.h"
 #include "core/random.h"
+#include "core/units.h"
 #include "sim/catalog.h"
 #include "sim/star_index.h"
 
@@ -34,8 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
-constexpr double kRadPerMas = kRadPerDeg / 3.6e6;
 // Parsing a decimal and converting degrees to radians is exact to a few ulp.
 constexpr double kParseTolRad = 1e-13;
 
@@ -137,7 +136,7 @@ TEST(EmbeddedCatalog, GivesSiriusAtItsXhipPosition) {
 }
 
 TEST(EmbeddedCatalog, ReportsItsParseTime) {
-  // Speed is measured, not asserted (DESIGN.md: benchmarks own speed).
+  // Speed is measured, not asserted (docs/design.md: benchmarks own speed).
   double best_ms = std::numeric_limits<double>::infinity();
   for (int run = 0; run < 5; ++run) {
     const auto t0 = std::chrono::steady_clock::now();

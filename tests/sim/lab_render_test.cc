@@ -9,12 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
+#include "core/units.h"
 #include "detector/bayer.h"
 
 namespace starsim::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 // A quarter-resolution sensor (4× pitch, same field) keeps the test fast.
 LabRigParams SmallRig(bool tilted) {
@@ -25,10 +25,10 @@ LabRigParams SmallRig(bool tilted) {
   r.sensor.position_m = Eigen::Vector3d(0.1, 0.0, 0.0);
   r.sensor.theta_rad = -std::atan(0.1 / 1.5);  // looks at the screen centre
   if (tilted) {
-    r.screen.tilt_x_rad = 4.0 * kDeg;
-    r.screen.tilt_y_rad = -6.0 * kDeg;
-    r.sensor.phi_rad = 1.0 * kDeg;
-    r.sensor.psi_rad = 2.0 * kDeg;
+    r.screen.tilt_x_rad = 4.0 * kRadPerDeg;
+    r.screen.tilt_y_rad = -6.0 * kRadPerDeg;
+    r.sensor.phi_rad = 1.0 * kRadPerDeg;
+    r.sensor.psi_rad = 2.0 * kRadPerDeg;
     r.sensor.focus_distance_m = 1.2;  // defocused: the blur spans pixels
   }
   return r;

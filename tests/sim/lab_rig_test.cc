@@ -13,13 +13,13 @@
 
 #include "calib/lab_model.h"
 #include "core/errors.h"
+#include "core/units.h"
 #include "optics/distortion.h"
 #include "sim/lab_patterns.h"
 
 namespace starsim::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 // An ideal rig in the model's sense (no projector distortion, flat screen)
 // that still has every effect the model describes: zoom, keystone from both
@@ -28,12 +28,12 @@ LabRigParams IdealRig() {
   LabRigParams r;
   r.projector.focal_length_m = 22.1e-3 * 1.013;  // F_P = 1.013 (zoom)
   r.screen.distance_m = 1.5;
-  r.screen.tilt_x_rad = 2.0 * kDeg;
-  r.screen.tilt_y_rad = -3.0 * kDeg;
+  r.screen.tilt_x_rad = 2.0 * kRadPerDeg;
+  r.screen.tilt_y_rad = -3.0 * kRadPerDeg;
   r.sensor.position_m = Eigen::Vector3d(0.15, 0.05, 0.02);
-  r.sensor.phi_rad = 1.8 * kDeg;
-  r.sensor.theta_rad = -5.5 * kDeg;
-  r.sensor.psi_rad = 0.7 * kDeg;
+  r.sensor.phi_rad = 1.8 * kRadPerDeg;
+  r.sensor.theta_rad = -5.5 * kRadPerDeg;
+  r.sensor.psi_rad = 0.7 * kRadPerDeg;
   r.sensor.camera.focal_length_m = 12e-3 * 0.994;  // F_S = 0.994
   r.sensor.camera.distortion.model = optics::DistortionModel::kThesisRadial;
   r.sensor.camera.distortion.k = 0.03;
@@ -166,13 +166,13 @@ TEST(LabRig, RejectsBadRigs) {
   r.screen.distance_m = -1.5;
   ExpectRejected(r, "screen.distance_m", "behind the projector");
   r = IdealRig();
-  r.screen.tilt_y_rad = 86.0 * kDeg;
+  r.screen.tilt_y_rad = 86.0 * kRadPerDeg;
   ExpectRejected(r, "screen.tilt", "projection cone");
   r = IdealRig();
   r.sensor.position_m = Eigen::Vector3d(0.1, 0.0, 2.5);
   ExpectRejected(r, "sensor.position_m", "behind the screen");
   r = IdealRig();
-  r.sensor.theta_rad = 170.0 * kDeg;
+  r.sensor.theta_rad = 170.0 * kRadPerDeg;
   ExpectRejected(r, "sensor.euler_123_deg", "cannot see");
   r = IdealRig();
   r.sensor.psi_rad = std::nan("");

@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "optics/seidel.h"
-#include "optics/spectrum.h"
+#include "core/spectrum.h"
+#include "core/units.h"
 
 namespace starsim::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 class SkyRendererTest : public ::testing::Test {
  protected:
@@ -23,7 +23,7 @@ class SkyRendererTest : public ::testing::Test {
               optics::BivariateNormal{1.1, 1.1, 0.0}}),
         detector_(detector::DetectorParams{}.WithoutFixedPattern()),
         renderer_(catalog_, index_, camera_, psf_, detector_) {
-    scene_.attitude = Attitude::FromRaDecRoll(83.8 * kDeg, -1.0 * kDeg, 180 * kDeg);
+    scene_.attitude = Attitude::FromRaDecRoll(83.8 * kRadPerDeg, -1.0 * kRadPerDeg, 180 * kRadPerDeg);
     scene_.exposure_s = 0.5;
   }
 
@@ -89,7 +89,7 @@ TEST_F(SkyRendererTest, ExpectedElectronsAreConserved) {
   }
   // The radiometry itself: V, B−V → e⁻ through the channel QE.
   const Star& s = catalog_.stars[f.stars[0].star_index];
-  const auto rate = optics::ElectronRatePerChannel(optics::StarPhotonIrradiance(s.v_mag, s.b_v),
+  const auto rate = starsim::ElectronRatePerChannel(starsim::StarPhotonIrradiance(s.v_mag, s.b_v),
                                                    detector_.params().qe, M_PI * 9e-6, 0.85);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.stars[0].expected_e[c], 0.5 * rate[c], 1e-9 * rate[c]);
 }
@@ -180,7 +180,7 @@ TEST_F(MonoSkyRendererTest, SmearConservesFluxAndCentresOnTheReferenceAttitude) 
   const SkyFrame still = renderer_.Render(scene_, req);
   SkyScene moving = scene_;
   // 0.1°/s about the sensor y axis: the image moves along x by ω f = 9.5 px/s, 4.8 px in 0.5 s.
-  moving.rate_sensor_rad_per_s = {0.0, 0.1 * kDeg, 0.0};
+  moving.rate_sensor_rad_per_s = {0.0, 0.1 * kRadPerDeg, 0.0};
   const SkyFrame smeared = renderer_.Render(moving, req);
   // Flux: the same electrons, spread over more pixels (float sums of ~4000 terms: 1e-5).
   EXPECT_NEAR(WindowSum(smeared.expected_star_e) / WindowSum(still.expected_star_e), 1.0, 1e-5);
@@ -206,7 +206,7 @@ TEST_F(MonoSkyRendererTest, SmearConservesFluxAndCentresOnTheReferenceAttitude) 
       wb += smeared.expected_star_e.at(x, y), sxx_b += smeared.expected_star_e.at(x, y) * std::pow(px - b.centroid_x_px, 2);
     }
   }
-  const double path_px = 0.1 * kDeg * 0.5 * camera_.focal_length_px();
+  const double path_px = 0.1 * kRadPerDeg * 0.5 * camera_.focal_length_px();
   EXPECT_NEAR(sxx_b / wb - sxx_a / wa, path_px * path_px / 12.0, 0.02 * path_px * path_px / 12.0);
 }
 
@@ -218,7 +218,7 @@ TEST_F(MonoSkyRendererTest, RollingShutterShiftsEachRowByItsExposureTime) {
   req.window = {static_cast<int>(star->x_px) - 32, static_cast<int>(star->y_px) - 32, 64, 64};
   SkyScene scene = scene_;
   scene.exposure_s = 0.01;  // a short exposure: little smear, the row delay dominates
-  scene.rate_sensor_rad_per_s = {0.0, 0.5 * kDeg, 0.0};
+  scene.rate_sensor_rad_per_s = {0.0, 0.5 * kRadPerDeg, 0.0};
   const SkyFrame global = renderer_.Render(scene, req);
   scene.line_time_s = 50e-6;
   const SkyFrame rolling = renderer_.Render(scene, req);
@@ -229,7 +229,7 @@ TEST_F(MonoSkyRendererTest, RollingShutterShiftsEachRowByItsExposureTime) {
   // has taken it by then (the camera's own projection, off-axis terms included).
   const Eigen::Vector3d u = scene.attitude.R_sensor_from_icrs() * catalog_.stars[star->star_index].u_icrs;
   const double delay_s = g.centroid_y_px * 50e-6;
-  const Eigen::Vector3d u_late = Eigen::AngleAxisd(0.5 * kDeg * delay_s, Eigen::Vector3d::UnitY()) * u;
+  const Eigen::Vector3d u_late = Eigen::AngleAxisd(0.5 * kRadPerDeg * delay_s, Eigen::Vector3d::UnitY()) * u;
   const Eigen::Vector2d shift = *camera_.PixelFromSensorDirection(u_late) - *camera_.PixelFromSensorDirection(u);
   ASSERT_GT(shift.x(), 3.0);  // 0.5°/s over ~75 ms at row ~1500
   // The rows of the stamp span ±3σ of delay around the centre row: second order, < 0.01 px.
@@ -240,7 +240,7 @@ TEST_F(MonoSkyRendererTest, RollingShutterShiftsEachRowByItsExposureTime) {
 
 TEST_F(SkyRendererTest, StampWindowsAreThePixelsOfTheWholeFrameWithEverything) {
   SkyScene scene = scene_;
-  scene.rate_sensor_rad_per_s = {0.02 * kDeg, -0.03 * kDeg, 0.05 * kDeg};
+  scene.rate_sensor_rad_per_s = {0.02 * kRadPerDeg, -0.03 * kRadPerDeg, 0.05 * kRadPerDeg};
   scene.line_time_s = 20e-6;
   scene.star_flux_scale = [](int i) { return i % 7 == 0 ? 0.0 : i % 5 == 0 ? 0.4 : 1.0; };
   ExtraSource planet;
@@ -324,7 +324,7 @@ TEST(SkyRendererSeidel, TruthHoldsPinholeChiefRayAndCentroid) {
   const optics::SeidelPsf psf(lens, camera, det.params().qe, one_thread);
   const SkyRenderer renderer(catalog, index, camera, psf, det);
   SkyScene scene;
-  scene.attitude = Attitude::FromRaDecRoll(83.8 * kDeg, -1.0 * kDeg, 180 * kDeg);
+  scene.attitude = Attitude::FromRaDecRoll(83.8 * kRadPerDeg, -1.0 * kRadPerDeg, 180 * kRadPerDeg);
   scene.exposure_s = 0.5;
   const SkyFrame f = renderer.Render(scene, RenderRequest{});
   ASSERT_GT(f.stars.size(), 300u);

@@ -1,2 +1,0 @@
-// The calib library starts empty; see calib/CMakeLists.txt.
-namespace starsim::calib {}

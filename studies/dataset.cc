@@ -1,0 +1,293 @@
+#include "studies/dataset.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "core/errors.h"
+#include "core/parallel.h"
+#include "core/random.h"
+#include "sim/frame_files.h"
+#include "studies/pipeline_cache.h"
+#include "studies/study_report.h"
+#include "core/version.h"
+#include "core/units.h"
+
+namespace starsim::studies {
+namespace fs = std::filesystem;
+namespace {
+
+// Counter "kind" words of the robustness draws.
+enum : uint64_t { kStarDraws = 1, kPlanetDraws = 2, kHotPixelDraws = 3, kCosmicRayDraws = 4, kRateDraws = 5 };
+
+std::array<double, 2> Range2(Section& s, const std::string& key, std::array<double, 2> fallback, double min, double max) {
+  if (!s.Has(key)) return fallback;
+  const auto v = s.NumberList(key, 2, min, max);
+  if (v[0] > v[1]) throw InputError(s.file(), s.path() + "." + key, "needs low <= high", FormatValue(v[0]) + ", " + FormatValue(v[1]), "[low, high]");
+  return {v[0], v[1]};
+}
+
+DatasetOptions ParseOptions(Section d) {
+  DatasetOptions o;
+  Section f = d.Child("false_stars");
+  o.planets = static_cast<int>(f.Integer("planets", 0, 0, 1000));
+  o.planet_vmag = Range2(f, "planet_vmag", o.planet_vmag, -30.0, 30.0);
+  o.hot_pixels = static_cast<int>(f.Integer("hot_pixels", 0, 0, 1000000));
+  o.hot_pixel_e = Range2(f, "hot_pixel_e", o.hot_pixel_e, 0.0, 1e9);
+  o.cosmic_rays = static_cast<int>(f.Integer("cosmic_rays", 0, 0, 100000));
+  o.cosmic_ray_e = Range2(f, "cosmic_ray_e", o.cosmic_ray_e, 0.0, 1e9);
+  o.cosmic_ray_length_px = f.Number("cosmic_ray_length_px", o.cosmic_ray_length_px, 1.0, 10000.0);
+  f.RejectUnknown({"planets", "planet_vmag", "hot_pixels", "hot_pixel_e", "cosmic_rays", "cosmic_ray_e", "cosmic_ray_length_px"});
+  o.missing_fraction = d.Number("missing_fraction", 0.0, 0.0, 1.0);
+  o.dimmed_fraction = d.Number("dimmed_fraction", 0.0, 0.0, 1.0);
+  o.dim_mag = d.Number("dim_mag", o.dim_mag, 0.0, 30.0);
+  o.magnitude_noise_mag = d.Number("magnitude_noise_mag", 0.0, 0.0, 5.0);
+  o.rate_deg_per_s = d.Number("rate_deg_per_s", 0.0, 0.0, 100.0);
+  o.line_time_s = 1e-6 * d.Number("line_time_us", 0.0, 0.0, 1e5);
+  d.RejectUnknown({"false_stars", "missing_fraction", "dimmed_fraction", "dim_mag", "magnitude_noise_mag", "rate_deg_per_s", "line_time_us"});
+  return o;
+}
+
+std::string Stem(int64_t frame) { return sim::FrameStem("frame", static_cast<uint64_t>(frame)); }
+
+fs::path RecordName(int64_t frame) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "frame_%08lld.json", static_cast<long long>(frame));
+  return buf;
+}
+
+// The star's status and rendered magnitude from its flux scale.
+const char* Status(double scale) { return scale == 0.0 ? "missing" : scale == 1.0 ? "ok" : "changed"; }
+
+void WriteFrameExtras(const fs::path& dir, const std::string& stem, const SkyPipeline& pipe, const sim::SkyFrame& f,
+                      const FrameRobustness& r, nlohmann::json* record) {
+  std::string csv = "# starsim dataset stars; positions: continuous pixels, centre of pixel (i, j) at (i + 0.5, j + 0.5), at t_ref\n";
+  csv += "id,catalog_v_mag,rendered_v_mag,status,x_px,y_px,centroid_x_px,centroid_y_px\n";
+  char line[256];
+  for (const sim::StarTruth& t : f.stars) {
+    const sim::Star& s = pipe.catalog().stars[t.star_index];
+    const double rendered = t.flux_scale > 0 ? s.v_mag - 2.5 * std::log10(t.flux_scale) : std::numeric_limits<double>::infinity();
+    std::snprintf(line, sizeof line, "%lld,%.4f,%.6f,%s,%.6f,%.6f,%.6f,%.6f\n", static_cast<long long>(s.id), s.v_mag, rendered,
+                  Status(t.flux_scale), t.x_px, t.y_px, t.centroid_x_px, t.centroid_y_px);
+    csv += line;
+  }
+  WriteTextAtomically(dir / (stem + "_stars.csv"), csv);
+  nlohmann::json j;
+  j["t_ref"] = "middle of the first row's exposure; positions are at t_ref";
+  j["rate_sensor_deg_per_s"] = {r.scene.rate_sensor_rad_per_s.x() * kDegPerRad, r.scene.rate_sensor_rad_per_s.y() * kDegPerRad,
+                                r.scene.rate_sensor_rad_per_s.z() * kDegPerRad};
+  j["line_time_s"] = r.scene.line_time_s;
+  nlohmann::json planets = nlohmann::json::array();
+  for (const sim::StarTruth& t : f.extra_sources) {
+    const auto& src = r.scene.extra_sources[static_cast<size_t>(-1 - t.star_index)];
+    planets.push_back({{"kind", "planet"}, {"v_mag", src.v_mag}, {"x_px", t.x_px}, {"y_px", t.y_px},
+                       {"centroid_x_px", t.centroid_x_px}, {"centroid_y_px", t.centroid_y_px}});
+  }
+  j["false_sources"] = planets;
+  auto hits = [](const std::vector<sim::PixelHit>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& h : v) a.push_back({h.x_px, h.y_px, h.e});
+    return a;
+  };
+  j["hot_pixels_x_y_e"] = hits(r.hot_pixels);
+  j["cosmic_ray_pixels_x_y_e"] = hits(r.cosmic_ray_pixels);
+  WriteTextAtomically(dir / (stem + "_dataset.json"), j.dump(1) + "\n");
+  (*record)["false_sources"] = planets.size() + r.hot_pixels.size();
+  (*record)["cosmic_ray_pixels"] = r.cosmic_ray_pixels.size();
+}
+
+}  // namespace
+
+FrameRobustness ApplyRobustness(const DatasetOptions& o, uint64_t seed, int64_t frame, const sim::SkyScene& scene,
+                                const optics::Camera& camera) {
+  FrameRobustness r;
+  r.scene = scene;
+  r.scene.line_time_s = o.line_time_s;
+  const CounterRng rng(seed, Stream::kDatasetRobustness);
+  const uint64_t f = static_cast<uint64_t>(frame);
+  if (o.missing_fraction > 0 || o.dimmed_fraction > 0 || o.magnitude_noise_mag > 0) {
+    r.scene.star_flux_scale = [o, rng, f](int star) {
+      DrawSequence d = rng.At(f, kStarDraws, static_cast<uint64_t>(star));
+      const double missing = d.Uniform(), dimmed = d.Uniform(), noise = d.Normal();
+      if (missing < o.missing_fraction) return 0.0;
+      double dm = o.magnitude_noise_mag * noise;
+      if (dimmed < o.dimmed_fraction) dm += o.dim_mag;
+      return std::pow(10.0, -0.4 * dm);
+    };
+  }
+  const int w = camera.params().width_px, h = camera.params().height_px;
+  const Eigen::Matrix3d R_icrs_from_sensor = scene.attitude.R_sensor_from_icrs().transpose();
+  for (int k = 0; k < o.planets; ++k) {
+    DrawSequence d = rng.At(f, kPlanetDraws, static_cast<uint64_t>(k));
+    const Eigen::Vector2d p(w * d.Uniform(), h * d.Uniform());
+    sim::ExtraSource src;
+    src.u_icrs = R_icrs_from_sensor * camera.SensorDirectionFromPixel(p);
+    src.v_mag = o.planet_vmag[0] + (o.planet_vmag[1] - o.planet_vmag[0]) * d.Uniform();
+    src.b_v = 0.8;
+    r.scene.extra_sources.push_back(src);
+  }
+  for (int k = 0; k < o.hot_pixels; ++k) {
+    DrawSequence d = rng.At(f, kHotPixelDraws, static_cast<uint64_t>(k));
+    const int x = std::min(w - 1, static_cast<int>(w * d.Uniform())), y = std::min(h - 1, static_cast<int>(h * d.Uniform()));
+    r.hot_pixels.push_back({x, y, o.hot_pixel_e[0] + (o.hot_pixel_e[1] - o.hot_pixel_e[0]) * d.Uniform()});
+  }
+  // A cosmic ray: a straight track of random direction and length, its
+  // charge shared equally by samples every 0.25 px (pixels it crosses longer get more).
+  for (int k = 0; k < o.cosmic_rays; ++k) {
+    DrawSequence d = rng.At(f, kCosmicRayDraws, static_cast<uint64_t>(k));
+    const double x0 = w * d.Uniform(), y0 = h * d.Uniform(), angle = 2 * M_PI * d.Uniform();
+    const double length = 1.0 + (o.cosmic_ray_length_px - 1.0) * d.Uniform();
+    const double e = o.cosmic_ray_e[0] + (o.cosmic_ray_e[1] - o.cosmic_ray_e[0]) * d.Uniform();
+    const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.25)));
+    for (int s = 0; s < samples; ++s) {
+      const double u = (s + 0.5) / samples * length;
+      const int x = static_cast<int>(std::floor(x0 + u * std::cos(angle))), y = static_cast<int>(std::floor(y0 + u * std::sin(angle)));
+      if (x < 0 || y < 0 || x >= w || y >= h) continue;
+      if (!r.cosmic_ray_pixels.empty() && r.cosmic_ray_pixels.back().x_px == x && r.cosmic_ray_pixels.back().y_px == y) {
+        r.cosmic_ray_pixels.back().e += e / samples;
+      } else {
+        r.cosmic_ray_pixels.push_back({x, y, e / samples});
+      }
+    }
+  }
+  r.scene.pixel_hits = r.hot_pixels;
+  r.scene.pixel_hits.insert(r.scene.pixel_hits.end(), r.cosmic_ray_pixels.begin(), r.cosmic_ray_pixels.end());
+  if (o.rate_deg_per_s > 0) {
+    DrawSequence d = rng.At(f, kRateDraws, 0);
+    Eigen::Vector3d axis(d.Normal(), d.Normal(), d.Normal());
+    r.scene.rate_sensor_rad_per_s = axis.normalized() * o.rate_deg_per_s * kRadPerDeg;
+  }
+  return r;
+}
+
+DatasetScenario ParseDatasetScenario(const std::string& yaml_text, const std::string& source) {
+  const YAML::Node root = LoadScenarioYaml(yaml_text, source);
+  Section top(root, "", source);
+  top.Choice("kind", "dataset", {"dataset"});
+  DatasetScenario ds;
+  ds.base = ParseStudyBase(top, root, source, "dataset", 100000000);
+  const auto formats = top.StringList("formats", {"fits", "exr", "png16", "preview", "truth"});
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const auto& f : formats.empty() ? std::vector<std::string>{"fits", "truth"} : formats) list.push_back(f);
+  ds.base.base = WithKey(ds.base.base, "output.formats", list);
+  ds.base.base = WithKey(ds.base.base, "output.prefix", YAML::Node("frame"));
+  ds.options = ParseOptions(top.Child("dataset"));
+  top.RejectUnknown({"kind", "seed", "frames", "block_trials", "threads", "base", "sweep", "formats", "dataset"});
+  ds.canonical_text = ds.base.canonical_text;
+  return ds;
+}
+
+StudyOutcome RunDataset(const DatasetScenario& ds, const RunControl& control) {
+  const StudyBase& b = ds.base;
+  PipelineCache cache;
+  const fs::path frames_dir = control.out_dir / "frames";
+  BlockPlan plan;
+  plan.kind = "dataset";
+  plan.study_json = StudyJson("dataset", b, ds.canonical_text);
+  plan.blocks = (b.trials + b.block_trials - 1) / b.block_trials;
+  plan.threads = ResolveThreadCount(b.threads);
+  plan.label = "dataset frames";
+  plan.done = [&](int64_t block) {
+    const int64_t last = std::min(b.trials, (block + 1) * b.block_trials) - 1;
+    return fs::exists(control.out_dir / "records" / RecordName(last));
+  };
+  plan.run = [&](int64_t block) {
+    EnsureWritableDirectory(frames_dir);
+    for (int64_t t = block * b.block_trials; t < std::min(b.trials, (block + 1) * b.block_trials); ++t) {
+      const TrialPoint point = b.Trial(t);
+      const std::unique_ptr<SkyPipeline> pipe = cache.Make(point.scenario);
+      const FrameRobustness r = ApplyRobustness(ds.options, b.seed, t, pipe->scene(), pipe->camera());
+      const sim::SkyFrame f = pipe->RenderScene(r.scene, 0, static_cast<uint64_t>(t), 1);
+      const std::vector<std::string> frame_files = pipe->WriteFrame(f, frames_dir);
+      const std::string stem = Stem(t);
+      nlohmann::json rec;
+      rec["frame"] = t;
+      rec["seed"] = b.seed;
+      rec["noise_counter"] = {{"trial", 0}, {"frame", t}};
+      nlohmann::json sweep;
+      const auto names = b.SweepColumns();
+      for (size_t k = 0; k < names.size(); ++k) sweep[names[k]] = point.columns[k];
+      rec["sweep"] = sweep;
+      double ra, dec, roll;
+      pipe->scene().attitude.ToRaDecRoll(&ra, &dec, &roll);
+      rec["boresight_ra_dec_roll_deg"] = {ra * kDegPerRad, dec * kDegPerRad, roll * kDegPerRad};
+      rec["stars_on_detector"] = f.stars.size();
+      WriteFrameExtras(frames_dir, stem, *pipe, f, r, &rec);
+      nlohmann::json files = frame_files;
+      files.push_back(stem + "_stars.csv");
+      files.push_back(stem + "_dataset.json");
+      rec["files"] = files;
+      WriteTextAtomically(control.out_dir / "records" / RecordName(t), rec.dump() + "\n");
+    }
+  };
+  StudyOutcome outcome = RunBlocks(plan, control);
+  if (control.shard.count == 1) {
+    FinalizeDataset(ds, {control.out_dir}, control.out_dir);
+    outcome.finalized = true;
+  }
+  return outcome;
+}
+
+nlohmann::json ReadDatasetRecord(const fs::path& path, int64_t frame) {
+  nlohmann::json rec;
+  try {
+    rec = nlohmann::json::parse(ReadFileToString(path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path.string(), "", "damaged dataset record: not JSON", "byte " + std::to_string(e.byte),
+                     "the record starsim wrote (delete it and --resume to redo the frame)");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double's range
+    throw InputError(path.string(), "", "damaged dataset record: not JSON", e.what(), "the record starsim wrote (delete it and --resume to redo the frame)");
+  }
+  const auto bad = [&](const char* key, const char* problem) {
+    throw InputError(path.string(), key, std::string("damaged dataset record: ") + problem, "",
+                     "the record starsim wrote (delete it and --resume to redo the frame)");
+  };
+  if (!rec.is_object()) bad("<top>", "not an object");
+  if (!rec.contains("frame") || !rec["frame"].is_number_integer() || rec["frame"].get<int64_t>() != frame) {
+    bad("frame", "missing or not this frame's number");
+  }
+  if (!rec.contains("files") || !rec["files"].is_array()) bad("files", "missing or not a list");
+  for (const auto& f : rec["files"]) {
+    if (!f.is_string()) bad("files", "a file name is not a string");
+  }
+  const char* att = "boresight_ra_dec_roll_deg";
+  if (!rec.contains(att) || !rec[att].is_array() || rec[att].size() != 3) bad(att, "missing or not 3 numbers");
+  for (const auto& v : rec[att]) {
+    if (!v.is_number()) bad(att, "missing or not 3 numbers");
+  }
+  if (!rec.contains("stars_on_detector") || !rec["stars_on_detector"].is_number_unsigned()) {
+    bad("stars_on_detector", "missing or not a count");
+  }
+  return rec;
+}
+
+void FinalizeDataset(const DatasetScenario& ds, const std::vector<fs::path>& dirs, const fs::path& out_dir) {
+  const StudyBase& b = ds.base;
+  nlohmann::json frames = nlohmann::json::array();
+  std::string index = "frame,dir,fits,stars_csv,truth_json,ra_deg,dec_deg,roll_deg,stars_on_detector\n";
+  EnsureWritableDirectory(out_dir);
+  for (int64_t t = 0; t < b.trials; ++t) {
+    const std::string name = RecordName(t).string();
+    const fs::path dir = FindRecord(dirs, name, "frame " + std::to_string(t));
+    nlohmann::json rec = ReadDatasetRecord(dir / "records" / name, t);
+    const std::string rel = (fs::relative(dir, out_dir) / "frames").lexically_normal().generic_string();
+    for (auto& file : rec["files"]) file = rel + "/" + file.get<std::string>();
+    const auto& att = rec["boresight_ra_dec_roll_deg"];
+    char line[512];
+    std::snprintf(line, sizeof line, "%lld,%s,%s.fits,%s_stars.csv,%s_truth.json,%.9f,%.9f,%.9f,%lld\n", static_cast<long long>(t),
+                  rel.c_str(), Stem(t).c_str(), Stem(t).c_str(), Stem(t).c_str(), att[0].get<double>(), att[1].get<double>(),
+                  att[2].get<double>(), static_cast<long long>(rec["stars_on_detector"].get<uint64_t>()));
+    index += line;
+    frames.push_back(std::move(rec));
+  }
+  nlohmann::json manifest;
+  manifest["software"] = {{"name", "starsim"}, {"version", kVersion}};
+  manifest["scenario"] = {{"hash_fnv1a64", b.hash}, {"seed", b.seed}, {"frames", b.trials}};
+  manifest["frames"] = frames;
+  WriteTextAtomically(out_dir / "manifest.json", manifest.dump(1) + "\n");
+  WriteTextAtomically(out_dir / "frames.csv", index);
+}
+
+}  // namespace starsim::studies

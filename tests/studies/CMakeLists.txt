@@ -1,0 +1,1 @@
+starsim_add_test(study_test SRCS study_test.cc DEPS starsim::studies GTest::gmock)
