@@ -32,6 +32,7 @@ find_package(Ceres 2.1 REQUIRED)
 find_package(embree 3 REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)  # sim/ only: time scales, apparent place
 
 # The version and the source commit go into every truth file.
 execute_process(COMMAND git describe --always --dirty --tags

@@ -21,3 +21,5 @@ target_link_libraries(lens_bench PRIVATE starsim::scenarios starsim_bench_main s
 add_executable(study_bench study_bench.cc)
 target_link_libraries(study_bench PRIVATE starsim::scenarios starsim_bench_main starsim_warnings)
 target_compile_definitions(study_bench PRIVATE STARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(apparent_bench apparent_bench.cc)  # apparent place per frame (issue 19)
+target_link_libraries(apparent_bench PRIVATE starsim::sim starsim_bench_main starsim_warnings)

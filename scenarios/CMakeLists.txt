@@ -6,7 +6,7 @@ configure_file(embedded_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_sce
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/scenarios/version.h @ONLY)
 
 starsim_add_library(scenarios
-  SRCS scenario.cc camera_section.cc psf_section.cc detector_section.cc run_sky.cc detector_calibration.cc
+  SRCS scenario.cc camera_section.cc psf_section.cc detector_section.cc observation_section.cc run_sky.cc detector_calibration.cc
        ${CMAKE_CURRENT_BINARY_DIR}/embedded_scenarios.cc
   PUBLIC_DEPS starsim::sim starsim::detector starsim::optics starsim::core yaml-cpp
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@
 #include "detector/png_io.h"
 #include "optics/seidel.h"
 #include "optics/spectrum.h"
+#include "scenarios/observation_section.h"
 #include "scenarios/version.h"
 #include "sim/truth_io.h"
 #include "sim/wcs.h"
@@ -163,10 +164,16 @@ SkyPipeline::SkyPipeline(const SkyScenario& scenario, std::shared_ptr<const SkyC
       detector_(detector),
       scene_(SceneOf(scenario_)) {
   renderer_ = std::make_unique<sim::SkyRenderer>(catalog_->catalog, *catalog_->index, camera_, *psf_, detector_);
+  ApplyObservation(scenario_, catalog_->catalog, 0, &scene_);
 }
 
 sim::SkyFrame SkyPipeline::RenderFrame(uint64_t frame_index) const {
-  return RenderScene(scene_, 0, frame_index, scenario_.threads);
+  if (!scenario_.observation) return RenderScene(scene_, 0, frame_index, scenario_.threads);
+  sim::SkyScene scene = scene_;  // frame k at t0 + k·frame_interval_s
+  ApplyObservation(scenario_, catalog_->catalog, frame_index, &scene);
+  sim::SkyFrame f = RenderScene(scene, 0, frame_index, scenario_.threads);
+  f.frame.meta.timestamp_utc = FrameStartUtc(scenario_, frame_index);
+  return f;
 }
 
 sim::SkyFrame SkyPipeline::RenderScene(const sim::SkyScene& scene, uint64_t trial, uint64_t frame_index, int threads) const {
@@ -187,9 +194,14 @@ void SkyPipeline::WriteFrame(const sim::SkyFrame& f, const std::filesystem::path
   const std::string stem = FrameStem(scenario_, static_cast<uint64_t>(f.frame.meta.frame_index));
   const OutputSpec& o = scenario_.output;
   sim::WcsSummary wcs;
-  const auto wcs_cards = sim::MakeWcsCards(camera_, scene_.attitude, f.frame.meta.origin_x_px,
-                                           f.frame.meta.origin_y_px, &wcs);
-  const nlohmann::json truth = TruthJson(*this, f, wcs);
+  auto wcs_cards = sim::MakeWcsCards(camera_, scene_.attitude, f.frame.meta.origin_x_px,
+                                     f.frame.meta.origin_y_px, &wcs);
+  nlohmann::json truth = TruthJson(*this, f, wcs);
+  const auto place = FrameApparentPlace(scenario_, catalog_->catalog, static_cast<uint64_t>(f.frame.meta.frame_index));
+  if (place) {
+    truth["observation"] = ObservationTruthJson(scenario_, *place, catalog_->catalog, scene_.attitude);
+    for (auto& card : ObservationFitsCards(scenario_, *place)) wcs_cards.push_back(std::move(card));
+  }
   if (o.fits) detector::WriteFits(out_dir / (stem + ".fits"), f.frame, wcs_cards);
   if (o.exr) {
     detector::WriteExr(out_dir / (stem + ".exr"), f.frame,
@@ -214,7 +226,8 @@ void SkyPipeline::WriteFrame(const sim::SkyFrame& f, const std::filesystem::path
   if (o.truth) {
     sim::WriteTruthCsv(out_dir / (stem + "_truth.csv"), catalog_->catalog, f.stars,
                        {"scenario hash " + ScenarioHash(scenario_) + ", seed " + std::to_string(scenario_.seed) +
-                        ", frame " + std::to_string(f.frame.meta.frame_index) + ", starsim " + kVersion});
+                        ", frame " + std::to_string(f.frame.meta.frame_index) + ", starsim " + kVersion},
+                       place ? &*place : nullptr, scenario_.observation && scenario_.observation->apparent_place);
     WriteTextAtomically(out_dir / (stem + "_truth.json"), truth.dump(2) + "\n");
   }
 }

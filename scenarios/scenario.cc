@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/hash.h"
+#include "scenarios/observation_section.h"
 #include "scenarios/sections.h"
 
 namespace starsim::scenarios {
@@ -88,6 +89,7 @@ SkyScenario ParseSkyScenario(const std::string& yaml_text, const std::string& so
   ParsePsf(top.Child("psf"), &sc.psf);
   ParseDetector(top.Child("detector"), &sc.detector);
   ParseOutput(top.Child("output"), &sc.output);
+  sc.observation = ParseObservation(top, sc.frames);
 
   const auto window = top.NumberList("window_px", 4, 0.0, 65536.0);
   if (!window.empty()) {
@@ -103,7 +105,8 @@ SkyScenario ParseSkyScenario(const std::string& yaml_text, const std::string& so
     }
   }
   top.RejectUnknown({"kind", "seed", "frames", "threads", "exposure_s", "sky_background_vmag_per_arcsec2",
-                     "catalog", "attitude", "camera", "psf", "detector", "output", "window_px"});
+                     "catalog", "attitude", "camera", "psf", "detector", "output", "window_px",
+                     "observation", "observer", "apparent_place"});
   YAML::Emitter emitter;
   emitter << root;
   sc.canonical_text = emitter.c_str();

@@ -17,6 +17,7 @@
 #include "detector/detector_model.h"
 #include "optics/camera.h"
 #include "sim/catalog.h"
+#include "sim/observation.h"
 #include "sim/sky_renderer.h"
 
 namespace starsim::scenarios {
@@ -58,6 +59,8 @@ struct SkyScenario {
   detector::DetectorParams detector;
   sim::Window window;
   OutputSpec output;
+  // observation:, observer:, apparent_place: (scenarios/observation_section.h); none = catalog places.
+  std::optional<sim::Observation> observation;
   std::string canonical_text;  // the parsed scenario re-emitted, for the hash
 };
 

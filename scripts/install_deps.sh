@@ -12,6 +12,8 @@ PACKAGES=(
   libeigen3-dev libopenexr-dev libembree-dev libceres-dev libgtest-dev libgmock-dev
   libcfitsio-dev libpng-dev libyaml-cpp-dev nlohmann-json3-dev librandom123-dev
   libcli11-dev libbenchmark-dev libfftw3-dev
+  # time scales and apparent places (sim/observation.h, sim/apparent_place.h): IAU SOFA as ERFA
+  liberfa-dev
   # PNG plots (PTC curves, S-curves, PSF maps): PLplot through its cairo driver, with a font
   libplplot-dev plplot-driver-cairo fonts-dejavu-core
   # peer tools for the end-to-end tests

@@ -1,5 +1,6 @@
 starsim_add_library(sim
   SRCS catalog.cc star_index.cc embedded_catalog.S attitude.cc wcs.cc sky_renderer.cc truth_io.cc lab_rig.cc lab_render.cc lab_patterns.cc lens_rig.cc
+       observation.cc apparent_place.cc
   PUBLIC_DEPS starsim::core starsim::optics starsim::detector Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 # The embedded catalog is assembled into the library with .incbin.
@@ -7,3 +8,5 @@ set_source_files_properties(embedded_catalog.S PROPERTIES
   OBJECT_DEPENDS ${PROJECT_SOURCE_DIR}/data/hipparcos_v8_j2000.csv
   COMPILE_DEFINITIONS "STARSIM_CATALOG_PATH=\"${PROJECT_SOURCE_DIR}/data/hipparcos_v8_j2000.csv\"")
 target_link_libraries(starsim_sim PRIVATE embree)  # the lab ray tracer (sim/lab_rig.h)
+# ERFA (IAU SOFA's astrometry, as astropy uses it): time scales and apparent places.
+target_link_libraries(starsim_sim PRIVATE PkgConfig::ERFA)

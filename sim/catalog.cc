@@ -98,6 +98,16 @@ std::string_view Trim(std::string_view s) {
 
 bool IsBlank(std::string_view s) { return Trim(s).empty(); }
 
+// Digits after the decimal point of a number's text ("83.8221" -> 4).
+int Decimals(std::string_view s) {
+  s = Trim(s);
+  const size_t dot = s.find('.');
+  if (dot == std::string_view::npos) return 0;
+  size_t end = dot + 1;
+  while (end < s.size() && s[end] >= '0' && s[end] <= '9') ++end;
+  return static_cast<int>(end - dot - 1);
+}
+
 // Text of a value for an error message, quoted and shortened.
 std::string Quote(std::string_view s) {
   constexpr size_t kMaxChars = 100;
@@ -156,6 +166,8 @@ constexpr Range kVMagRange{kVMagMin, kVMagMax, false, "-2 <= @ <= 30 magnitudes"
 constexpr Range kBvRange{kBvMin, kBvMax, false, "-1 <= @ <= 7 magnitudes, or empty"};
 constexpr Range kPmRange{-kPmMaxMasPerYr, kPmMaxMasPerYr, false,
                          "-20000 <= @ <= 20000 mas/yr, or blank"};
+// Proxima Centauri, the nearest, has 768 mas; Hipparcos lists negative values.
+constexpr Range kParallaxRange{-1000.0, 1000.0, false, "-1000 <= @ <= 1000 mas, or blank"};
 
 std::string Accepted(const Range& range, std::string_view what) {
   std::string out;
@@ -207,6 +219,8 @@ Star MakeStar(int64_t id, double ra_rad, double dec_rad, double v_mag, std::opti
   star.has_b_v = b_v.has_value();
   star.b_v = b_v.value_or(kDefaultBvMag);
   star.u_icrs = UnitVectorFromRaDec(ra_rad, dec_rad);
+  star.astrometry_ra_rad = ra_rad;
+  star.astrometry_dec_rad = dec_rad;
   return star;
 }
 
@@ -259,6 +273,7 @@ Catalog ParseStarsimCsv(std::string_view text, const std::string& source_name) {
   LineCursor cursor(text);
   std::string_view line;
   bool have_header = false;
+  int max_decimals = 0;
   while (cursor.Next(&line)) {
     if (!line.empty() && line.front() == '#') continue;
     if (IsBlank(line)) continue;
@@ -279,6 +294,7 @@ Catalog ParseStarsimCsv(std::string_view text, const std::string& source_name) {
     const int64_t hip = ParseId(ctx, fields[0], "hip");
     const double ra_deg = ParseRanged(ctx, fields[1], "ra_deg", kRaRange);
     const double dec_deg = ParseRanged(ctx, fields[2], "dec_deg", kDecRange);
+    max_decimals = std::max({max_decimals, Decimals(fields[1]), Decimals(fields[2])});
     const double v_mag = ParseRanged(ctx, fields[3], "v_mag", kVMagRange);
     const std::optional<double> b_v = ParseBv(ctx, fields[4], "b_v");
     catalog.stars.push_back(MakeStar(hip, ra_deg * kRadPerDeg, dec_deg * kRadPerDeg, v_mag, b_v));
@@ -290,6 +306,8 @@ Catalog ParseStarsimCsv(std::string_view text, const std::string& source_name) {
   if (catalog.stars.empty()) {
     FailNoStars(source_name, catalog.rows_skipped, "at least one star row after the header");
   }
+  // The positions' last digit (trailing zeros dropped, as tools/derive_catalog.py writes them).
+  catalog.position_precision_arcsec = 3600.0 * std::pow(10.0, -max_decimals);
   return catalog;
 }
 
@@ -305,6 +323,9 @@ Catalog LoadEmbeddedCatalog() {
 Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
   Catalog catalog = EmptyCatalog(
       "Hipparcos main catalogue (ESA 1997, CDS I/239), propagated to J2000.0", "HIP", source_name, text);
+  catalog.astrometry_epoch_jyear = 1991.25;
+  catalog.space_motion = "proper motion, parallax (no radial velocity)";
+  catalog.position_precision_arcsec = 0.001;  // ~1 mas at J1991.25 (ESA 1997), plus ~1 mas/yr of pm error
 
   LineCursor cursor(text);
   std::string_view line;
@@ -332,10 +353,18 @@ Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
         IsBlank(h[12]) ? 0.0 : ParseRanged(ctx, h[12], "pmRA (H12)", kPmRange);
     const double pm_dec_mas_per_yr =
         IsBlank(h[13]) ? 0.0 : ParseRanged(ctx, h[13], "pmDE (H13)", kPmRange);
+    const double parallax_mas = IsBlank(h[11]) ? 0.0 : ParseRanged(ctx, h[11], "Plx (H11)", kParallaxRange);
     const std::optional<double> b_v = ParseBv(ctx, h[37], "B-V (H37)");
+    const double ra_1991_rad = ra_rad, dec_1991_rad = dec_rad;
     PropagateProperMotion(pm_ra_mas_per_yr * kRadPerMas, pm_dec_mas_per_yr * kRadPerMas,
                           kHipMainToJ2000Yr, &ra_rad, &dec_rad);
-    catalog.stars.push_back(MakeStar(hip, ra_rad, dec_rad, v_mag, b_v));
+    Star star = MakeStar(hip, ra_rad, dec_rad, v_mag, b_v);
+    star.astrometry_ra_rad = ra_1991_rad;
+    star.astrometry_dec_rad = dec_1991_rad;
+    star.pm_ra_cosdec_rad_per_yr = pm_ra_mas_per_yr * kRadPerMas;
+    star.pm_dec_rad_per_yr = pm_dec_mas_per_yr * kRadPerMas;
+    star.parallax_rad = parallax_mas * kRadPerMas;
+    catalog.stars.push_back(star);
   }
   if (catalog.stars.empty()) {
     FailNoStars(source_name, catalog.rows_skipped,
@@ -347,6 +376,7 @@ Catalog ParseHipMain(std::string_view text, const std::string& source_name) {
 Catalog ParseBsc5(std::string_view text, const std::string& source_name) {
   Catalog catalog =
       EmptyCatalog("Yale Bright Star Catalogue, 5th revised ed. (CDS V/50)", "HR", source_name, text);
+  catalog.position_precision_arcsec = 1.5;  // RA to 0.1 s (1.5 arcsec at the equator), Dec to 1 arcsec
 
   // A record with a position reaches at least the end of Vmag.
   constexpr size_t kMinStarRecordBytes = 107;

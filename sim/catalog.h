@@ -16,7 +16,8 @@
 //  * kHipMain ("hip_main"): hip_main.dat of the Hipparcos main catalogue
 //    (ESA 1997, CDS I/239), 78 fields H0..H77 separated by '|'. Read: HIP = H1,
 //    Vmag = H5, RAdeg = H8, DEdeg = H9 (ICRS, epoch J1991.25), pmRA = H12
-//    (mas/yr, times cos Dec), pmDE = H13 (mas/yr), B-V = H37. Positions are
+//    (mas/yr, times cos Dec), pmDE = H13 (mas/yr), Plx = H11 (mas), B-V =
+//    H37; the J1991.25 astrometry is kept in Star::astrometry_*. Positions are
 //    propagated from J1991.25 to J2000.0 (8.75 Julian years) linearly in the
 //    tangent plane: u(t) = normalise(u0 + t (pmRA e_ra + pmDE e_dec)), where
 //    e_ra, e_dec are the local east and north unit vectors at u0 and t is in
@@ -74,12 +75,30 @@ struct Star {
   bool has_b_v = false;
   // Unit vector towards the star in ICRS: (cos d cos a, cos d sin a, sin d).
   Eigen::Vector3d u_icrs = Eigen::Vector3d::UnitX();
+  // The star's astrometry at Catalog::astrometry_epoch_jyear, as the source
+  // gives it, for the apparent place (sim/apparent_place.h): the position at
+  // that epoch (hip_main: J1991.25, before the propagation above; the other
+  // formats: ra_rad, dec_rad), proper motion in RA (times cos Dec) and Dec,
+  // parallax and radial velocity. A quantity the source lacks is 0; a
+  // parallax <= 0 counts as unknown (the star taken as very distant).
+  double astrometry_ra_rad = 0, astrometry_dec_rad = 0;
+  double pm_ra_cosdec_rad_per_yr = 0, pm_dec_rad_per_yr = 0;
+  double parallax_rad = 0;
+  double radial_velocity_km_per_s = 0;
 };
 
 struct Catalog {
   std::string name;         // e.g. "Hipparcos (XHIP via d3-celestial 0.7.35, V <= 8)"
   std::string id_name;      // what Star::id numbers: "HIP" or "HR"
   std::string epoch;        // epoch of the positions, "J2000.0"
+  // Julian epoch (TDB) of Star::astrometry_*: 2000.0, or 1991.25 for hip_main.
+  double astrometry_epoch_jyear = 2000.0;
+  // Which of pm, parallax and radial velocity the source gives, e.g.
+  // "proper motion, parallax" or "none" (for the truth files).
+  std::string space_motion = "none";
+  // Typical precision of a position at the catalog epoch, arcsec (for the
+  // truth): the rounding of the source's numbers or its stated errors.
+  double position_precision_arcsec = 0;
   std::string source_path;  // file it came from, or "<embedded>"
   std::vector<Star> stars;  // in file order
   // Records of the source that hold no usable star (no position or no V

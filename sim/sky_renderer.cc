@@ -22,7 +22,12 @@ double PupilAreaM2(const optics::Camera& camera) {
 
 SkyRenderer::SkyRenderer(const Catalog& catalog, const StarIndex& index, const optics::Camera& camera,
                          const optics::Psf& psf, const detector::DetectorModel& detector)
-    : catalog_(catalog), index_(index), camera_(camera), psf_(psf), detector_(detector) {}
+    : catalog_(catalog), index_(index), camera_(camera), psf_(psf), detector_(detector) {
+  for (const Star& s : catalog_.stars) {
+    max_pm_rad_per_yr_ = std::max(max_pm_rad_per_yr_, std::hypot(s.pm_ra_cosdec_rad_per_yr, s.pm_dec_rad_per_yr));
+    max_parallax_rad_ = std::max(max_parallax_rad_, s.parallax_rad);
+  }
+}
 
 std::array<double, 3> SkyRenderer::RatePerS(int i) const {
   if (rate_table_) return (*rate_table_)[static_cast<size_t>(i)];
@@ -42,18 +47,24 @@ std::vector<std::array<double, 3>> SkyRenderer::ElectronRateTable(int threads) c
 std::vector<StarTruth> SkyRenderer::ProjectStars(const SkyScene& scene, double margin_px) const {
   const Eigen::Matrix3d& R = scene.attitude.R_sensor_from_icrs();
   const Eigen::Vector3d boresight = scene.attitude.boresight_icrs();
-  const double cone_rad = camera_.BoundingConeHalfAngleRad(margin_px) + 1e-3;
+  const std::optional<ApparentPlace>& apparent = scene.apparent_place;
+  if (apparent) STARSIM_CHECK_EQ(apparent->catalog_epoch_jyear(), catalog_.astrometry_epoch_jyear);
+  // The index holds catalog places; apparent places lie within MaxShiftRad of them.
+  const double cone_rad = camera_.BoundingConeHalfAngleRad(margin_px) + 1e-3 +
+                          (apparent ? apparent->MaxShiftRad(max_pm_rad_per_yr_, max_parallax_rad_) : 0.0);
   std::vector<StarTruth> out;
   for (int i : index_.QueryCone(boresight, cone_rad, scene.render_mag_limit)) {
     const Star& star = catalog_.stars[i];
-    const auto p = camera_.PixelFromSensorDirection(R * star.u_icrs);
+    const Eigen::Vector3d u = apparent ? apparent->Apparent(star) : star.u_icrs;
+    const auto p = camera_.PixelFromSensorDirection(R * u);
     if (!p || !camera_.InsideDetector(*p, margin_px)) continue;
     StarTruth t;
     t.star_index = i;
+    t.u_drawn = u;
     t.b_v = star.b_v;
     t.x_px = p->x();
     t.y_px = p->y();
-    const Eigen::Vector3d d = R * star.u_icrs;
+    const Eigen::Vector3d d = R * u;
     t.ideal_x_px = camera_.principal_point_px().x() + camera_.focal_length_px() * d.x() / d.z();
     t.ideal_y_px = camera_.principal_point_px().y() + camera_.focal_length_px() * d.y() / d.z();
     t.centroid_x_px = t.centroid_y_px = std::numeric_limits<double>::quiet_NaN();
@@ -100,6 +111,7 @@ std::vector<SkyRenderer::Candidate> SkyRenderer::Candidates(const SkyScene& scen
     if (!p || !camera_.InsideDetector(*p, support_px + motion_px)) continue;
     StarTruth t;
     t.star_index = -1 - static_cast<int>(k);
+    t.u_drawn = src.u_icrs;
     t.b_v = src.b_v;
     t.x_px = t.ideal_x_px = p->x();
     t.y_px = t.ideal_y_px = p->y();
@@ -116,8 +128,7 @@ std::vector<SkyRenderer::Candidate> SkyRenderer::Candidates(const SkyScene& scen
     if (!moving) {
       c.path.push_back({t.x_px, t.y_px, 0.0, span_s});
     } else {
-      const Eigen::Vector3d u = t.star_index >= 0 ? catalog_.stars[t.star_index].u_icrs
-                                                  : scene.extra_sources[-1 - t.star_index].u_icrs;
+      const Eigen::Vector3d& u = t.u_drawn;
       const auto a = camera_.PixelFromSensorDirection(RotationAt(scene, 0.0) * u);
       const auto b = camera_.PixelFromSensorDirection(RotationAt(scene, span_s) * u);
       const double length_px = a && b ? (*b - *a).norm() : motion_px;

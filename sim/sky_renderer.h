@@ -27,6 +27,7 @@
 #include "detector/frame.h"
 #include "optics/camera.h"
 #include "optics/psf.h"
+#include "sim/apparent_place.h"
 #include "sim/attitude.h"
 #include "sim/catalog.h"
 #include "sim/star_index.h"
@@ -67,6 +68,10 @@ struct SkyScene {
   std::function<double(int star_index)> star_flux_scale;
   std::vector<ExtraSource> extra_sources;
   std::vector<PixelHit> pixel_hits;
+  // When set, every catalog star is drawn at its apparent place for this
+  // instant and observer (sim/apparent_place.h), a GCRS direction that the
+  // attitude maps like an ICRS one; unset, at its catalog place u_icrs.
+  std::optional<ApparentPlace> apparent_place;
 };
 
 struct Window {
@@ -89,6 +94,7 @@ struct RenderRequest {
 // (the chief ray plus e.g. coma's shift, 2 F# W131 H outward).
 struct StarTruth {
   int star_index = 0;                  // into Catalog::stars; −1 − k for SkyScene::extra_sources[k]
+  Eigen::Vector3d u_drawn = Eigen::Vector3d::UnitZ();  // direction drawn: apparent (GCRS) or catalog (ICRS) place
   double b_v = 0.65;                   // colour of the rendered spectrum
   double flux_scale = 1.0;             // SkyScene::star_flux_scale (expected_e includes it)
   double x_px = 0, y_px = 0;           // chief ray (distorted position)
@@ -171,6 +177,7 @@ class SkyRenderer {
   const detector::DetectorModel& detector_;
   std::shared_ptr<const std::vector<std::array<double, 3>>> rate_table_;
   std::array<double, 3> RatePerS(int star_index) const;
+  double max_pm_rad_per_yr_ = 0, max_parallax_rad_ = 0;  // over the catalog, to widen the cone for apparent places
 };
 
 }  // namespace starsim::sim

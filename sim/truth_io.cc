@@ -5,11 +5,51 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "sim/attitude.h"
 
 namespace starsim::sim {
 
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+constexpr double kMasPerRad = kDegPerRad * 3.6e6;
+
+// The header lines and the row tail of the observation columns (sim/truth_io.h).
+std::string ObservationHeader(const Catalog& catalog, const ApparentPlace& place, bool apparent_drawn) {
+  char buf[160];
+  std::string out;
+  out += "# observation: " + place.instant().IsoUtc() + " UTC (middle of the first row's exposure); place drawn: " +
+         std::string(apparent_drawn ? "apparent (GCRS proper direction; the attitude maps it like ICRS)"
+                                    : "catalog (ICRS, no aberration)") + "\n";
+  std::snprintf(buf, sizeof buf, "# catalog astrometry epoch J%.2f; space motion: %s; position precision %g arcsec\n",
+                catalog.astrometry_epoch_jyear, catalog.space_motion.c_str(), catalog.position_precision_arcsec);
+  out += buf;
+  out += "# epoch_*: catalog place at its epoch; astrometric_*: ICRS from the observer at the observation epoch"
+         " (space motion, parallax); apparent_*: + Sun deflection + aberration (sim/apparent_place.h);"
+         " apparent_minus_catalog_arcsec: angle from (ra_deg, dec_deg)\n";
+  return out;
+}
+
+void AppendObservationColumns(const Star& s, const ApparentPlace& place, std::string* row) {
+  const ApparentPlace::Place p = place.Of(s);
+  double ra_a, dec_a, ra_p, dec_p;
+  RaDecFromUnitVector(p.astrometric, &ra_a, &dec_a);
+  RaDecFromUnitVector(p.apparent, &ra_p, &dec_p);
+  char buf[320];
+  std::snprintf(buf, sizeof buf, ",%.9f,%.9f,%.4f,%.4f,%.4f,%.9f,%.9f,%.9f,%.9f,%.6f", s.astrometry_ra_rad * kDegPerRad,
+                s.astrometry_dec_rad * kDegPerRad, s.pm_ra_cosdec_rad_per_yr * kMasPerRad,
+                s.pm_dec_rad_per_yr * kMasPerRad, s.parallax_rad * kMasPerRad, ra_a * kDegPerRad, dec_a * kDegPerRad,
+                ra_p * kDegPerRad, dec_p * kDegPerRad, AngleBetweenRad(p.apparent, s.u_icrs) * kDegPerRad * 3600.0);
+  row->pop_back();  // the newline
+  *row += buf;
+  *row += "\n";
+}
+
+}  // namespace
+
 std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>& stars,
-                           const std::vector<std::string>& extra_header_lines) {
+                           const std::vector<std::string>& extra_header_lines, const ApparentPlace* place,
+                           bool apparent_drawn) {
   std::string id_column = catalog.id_name;
   for (char& ch : id_column) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   std::string out;
@@ -23,9 +63,15 @@ std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>&
          " ideal_*: pinhole projection; centroid_*: electron-weighted centroid of the rendered PSF"
          " (differs from the chief ray under coma)\n";
   for (const auto& line : extra_header_lines) out += "# " + line + "\n";
+  if (place) out += ObservationHeader(catalog, *place, apparent_drawn);
   out += id_column +
          ",ra_deg,dec_deg,v_mag,b_v,x_px,y_px,expected_e_r,expected_e_g,expected_e_b,ideal_x_px,ideal_y_px,"
-         "centroid_x_px,centroid_y_px\n";
+         "centroid_x_px,centroid_y_px";
+  if (place) {
+    out += ",epoch_ra_deg,epoch_dec_deg,pm_ra_cosdec_mas_per_yr,pm_dec_mas_per_yr,parallax_mas,astrometric_ra_deg,"
+           "astrometric_dec_deg,apparent_ra_deg,apparent_dec_deg,apparent_minus_catalog_arcsec";
+  }
+  out += "\n";
   char row[480];
   for (const StarTruth& t : stars) {
     const Star& s = catalog.stars[t.star_index];
@@ -35,15 +81,22 @@ std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>&
                   static_cast<long long>(s.id), s.ra_rad * 180.0 / M_PI, s.dec_rad * 180.0 / M_PI,
                   s.v_mag, b_v, t.x_px, t.y_px, t.expected_e[0], t.expected_e[1], t.expected_e[2],
                   t.ideal_x_px, t.ideal_y_px, t.centroid_x_px, t.centroid_y_px);
-    out += row;
+    if (!place) {
+      out += row;
+      continue;
+    }
+    std::string line = row;
+    AppendObservationColumns(s, *place, &line);
+    out += line;
   }
   return out;
 }
 
 void WriteTruthCsv(const std::filesystem::path& path, const Catalog& catalog,
                    const std::vector<StarTruth>& stars,
-                   const std::vector<std::string>& extra_header_lines) {
-  WriteTextAtomically(path, FormatTruthCsv(catalog, stars, extra_header_lines));
+                   const std::vector<std::string>& extra_header_lines, const ApparentPlace* place,
+                   bool apparent_drawn) {
+  WriteTextAtomically(path, FormatTruthCsv(catalog, stars, extra_header_lines, place, apparent_drawn));
 }
 
 }  // namespace starsim::sim

@@ -9,22 +9,37 @@
 // (the first column is named after the catalog's identifier: hip or hr).
 // x_px, y_px is the chief ray (distorted position), ideal_* the pinhole
 // projection, centroid_* the centroid of the rendered PSF (sim/sky_renderer.h).
+//
+// With an observation (a non-null ApparentPlace) the header says which place
+// is drawn (apparent or catalog) and each row gains, after the columns above:
+//   epoch_ra_deg,epoch_dec_deg,pm_ra_cosdec_mas_per_yr,pm_dec_mas_per_yr,parallax_mas,
+//   astrometric_ra_deg,astrometric_dec_deg,apparent_ra_deg,apparent_dec_deg,
+//   apparent_minus_catalog_arcsec
+// epoch_*: the catalog place at the catalog's epoch (J1991.25 for hip_main;
+// ra_deg, dec_deg are at J2000.0); astrometric_*: ICRS direction from the
+// observer at the observation epoch (space motion and parallax);
+// apparent_*: GCRS proper direction (plus deflection and aberration);
+// apparent_minus_catalog_arcsec: the angle from (ra_deg, dec_deg), the place
+// drawn without an observation. Without an observation the file is as before.
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "sim/apparent_place.h"
 #include "sim/catalog.h"
 #include "sim/sky_renderer.h"
 
 namespace starsim::sim {
 
 std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>& stars,
-                           const std::vector<std::string>& extra_header_lines);
+                           const std::vector<std::string>& extra_header_lines,
+                           const ApparentPlace* place = nullptr, bool apparent_drawn = false);
 
 void WriteTruthCsv(const std::filesystem::path& path, const Catalog& catalog,
                    const std::vector<StarTruth>& stars,
-                   const std::vector<std::string>& extra_header_lines);
+                   const std::vector<std::string>& extra_header_lines,
+                   const ApparentPlace* place = nullptr, bool apparent_drawn = false);
 
 }  // namespace starsim::sim

@@ -1340,7 +1340,7 @@
       formats: [fits]
     exposure: 1
   status: 2
-  stderr: '{dir}/input.yaml: exposure: unknown key (got exposure; accepted: keys here: kind, seed, frames, threads, exposure_s, sky_background_vmag_per_arcsec2, catalog, attitude, camera, psf, detector, output, window_px)'
+  stderr: '{dir}/input.yaml: exposure: unknown key (got exposure; accepted: keys here: kind, seed, frames, threads, exposure_s, sky_background_vmag_per_arcsec2, catalog, attitude, camera, psf, detector, output, window_px, observation, observer, apparent_place)'
 - name: scenario_quaternion_not_unit
   args: render {file} -o {dir}/out
   file: |
@@ -2507,7 +2507,7 @@
       rate_deg_per_s: 0.02
       line_time_us: 20
   status: 2
-  stderr: '{dir}/input.yaml: sweep[1]: the scenario does not accept this value: <embedded default scenario>: lens: unknown key (got lens; accepted: keys here: kind, seed, frames, threads, exposure_s, sky_background_vmag_per_arcsec2, catalog, attitude, camera, psf, detector, output, window_px) (got lens.magic = 1; accepted: a key and value of a sky scenario (docs/scenario.md))'
+  stderr: '{dir}/input.yaml: sweep[1]: the scenario does not accept this value: <embedded default scenario>: lens: unknown key (got lens; accepted: keys here: kind, seed, frames, threads, exposure_s, sky_background_vmag_per_arcsec2, catalog, attitude, camera, psf, detector, output, window_px, observation, observer, apparent_place) (got lens.magic = 1; accepted: a key and value of a sky scenario (docs/scenario.md))'
 - name: dataset_missing_fraction_high
   args: dataset {file} -o {dir}/out
   file: |
@@ -3317,3 +3317,127 @@
   setup: 'mkdir -p {dir}/a && printf ''{"kind": 9e999}'' > {dir}/a/study.json'
   status: 2
   stderr: '{dir}/a/study.json: damaged study.json: not JSON (got [json.exception.out_of_range.406] number overflow parsing ''9e999''; accepted: the study.json starsim wrote)'
+- name: scenario_observation_utc_malformed
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2025-03-20 12:00"}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.utc: not an ISO 8601 time hh:mm:ss (got 2025-03-20 12:00; accepted: ISO 8601 UTC YYYY-MM-DDThh:mm:ss[.s][Z], a real date and time in 1972..2100)'
+- name: scenario_observation_utc_no_such_day
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2025-02-30T00:00:00Z"}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.utc: no such UTC date and time'
+- name: scenario_observation_utc_leap_second_on_wrong_day
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2017-12-31T23:59:60Z"}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.utc: no such UTC date and time'
+- name: scenario_observation_utc_year_out_of_range
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "1969-07-20T20:17:40Z"}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.utc: year outside 1972..2100 (got 1969-07-20T20:17:40Z;'
+- name: scenario_observation_utc_missing
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {frame_interval_s: 0.1}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.utc: missing (accepted: ISO 8601 UTC, e.g. 2025-03-20T12:00:00Z)'
+- name: scenario_observation_interval_negative
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2025-03-20T12:00:00Z", frame_interval_s: -1}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.frame_interval_s: out of range (got -1; accepted: [0,'
+- name: scenario_observation_last_frame_after_2100
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    frames: 3
+    observation: {utc: "2100-12-31T23:59:59Z", frame_interval_s: 1}
+  status: 2
+  stderr: '{dir}/input.yaml: observation.frame_interval_s: the last frame falls after 2100'
+- name: scenario_observer_orbit_below_100km
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2025-03-20T12:00:00Z"}
+    observer: {model: circular_orbit, altitude_km: 99.9}
+  status: 2
+  stderr: '{dir}/input.yaml: observer.altitude_km: out of range (got 99.9; accepted: [100, 1000000])'
+- name: scenario_observer_faster_than_light
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2025-03-20T12:00:00Z"}
+    observer: {model: gcrs_state, position_km: [7000, 0, 0], velocity_km_s: [0, 300000, 0]}
+  status: 2
+  stderr: '{dir}/input.yaml: observer.velocity_km_s: faster than light (got 300000 km/s (speed); accepted: speed <'
+- name: scenario_observer_needs_observation
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observer: {model: geocentre}
+  status: 2
+  stderr: '{dir}/input.yaml: observer: needs an observation time (accepted: observation.utc set as well)'
+- name: scenario_apparent_place_needs_observation
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    apparent_place: true
+  status: 2
+  stderr: '{dir}/input.yaml: apparent_place: needs an observation time (accepted: observation.utc set as well)'
+- name: scenario_observer_key_of_another_model
+  args: render {file} -o {dir}/out
+  file: |
+    kind: sky
+    camera: {width_px: 32, height_px: 24, pitch_um: 2.2, focal_length_mm: 12, aperture_mm: 6}
+    psf: {model: gaussian, sigma_px: 1.0}
+    output: {formats: [fits, truth]}
+    observation: {utc: "2025-03-20T12:00:00Z"}
+    observer: {model: geocentre, altitude_km: 500}
+  status: 2
+  stderr: '{dir}/input.yaml: observer.altitude_km: unknown key (got altitude_km; accepted: keys here: model)'

@@ -97,6 +97,21 @@ TEST_F(DeterminismTest, WholeFramesAreByteIdenticalOnOneAndTwoThreads) {
   ExpectSameFiles(one, two);
 }
 
+// Apparent place on (issue 19): an observation time and a low orbit, frames
+// 0.5 s apart; the same bytes on 1 and 2 threads, and the two frames' stars
+// at different places (the orbit turned the aberration between them).
+TEST_F(DeterminismTest, ApparentPlaceFramesAreByteIdenticalOnOneAndTwoThreads) {
+  const std::string extra =
+      "observation: {utc: \"2025-06-21T03:00:00Z\", frame_interval_s: 60}\n"
+      "observer: {model: circular_orbit, altitude_km: 550, inclination_deg: 97.6, raan_deg: 80}\n";
+  const fs::path one = RenderCli(extra, 1, "one"), two = RenderCli(extra, 2, "two");
+  EXPECT_EQ(Files(one).size(), 12u);
+  ExpectSameFiles(one, two);
+  const std::string t0 = ReadFileToString(one / "frame_0000_truth.csv"), t1 = ReadFileToString(one / "frame_0001_truth.csv");
+  EXPECT_NE(t0.find("place drawn: apparent"), std::string::npos);
+  EXPECT_NE(t0.substr(t0.find("\nhip,")), t1.substr(t1.find("\nhip,")));
+}
+
 // A window (window_px) renders the whole frame's pixels: same DN at the same
 // sensor position, on either thread count.
 TEST_F(DeterminismTest, WindowedFramesAreTheWholeFramesPixelsOnOneAndTwoThreads) {

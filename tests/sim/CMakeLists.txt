@@ -5,3 +5,4 @@ starsim_add_test(lab_rig_test SRCS lab_rig_test.cc DEPS starsim::sim starsim::ca
 starsim_add_test(lab_render_test SRCS lab_render_test.cc DEPS starsim::sim)
 starsim_add_test(lab_patterns_test SRCS lab_patterns_test.cc DEPS starsim::sim)
 starsim_add_test(lens_rig_test SRCS lens_rig_test.cc DEPS starsim::sim)
+starsim_add_test(apparent_place_test SRCS apparent_place_test.cc DEPS starsim::sim)
