@@ -12,6 +12,7 @@ inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 inline constexpr double kArcsecPerRad = 180.0 / std::numbers::pi * 3600.0;
 inline constexpr double kRadPerArcsec = kRadPerDeg / 3600.0;
 inline constexpr double kRadPerMas = kRadPerDeg / 3.6e6;
+inline constexpr double kMasPerRad = kDegPerRad * 3.6e6;
 
 constexpr double RadFromDeg(double deg) { return deg * kRadPerDeg; }
 constexpr double DegFromRad(double rad) { return rad * kDegPerRad; }

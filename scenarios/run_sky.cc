@@ -12,6 +12,7 @@
 #include "core/spectrum.h"
 #include "core/version.h"
 #include "sim/frame_files.h"
+#include "scenarios/observation_section.h"
 #include "sim/truth_io.h"
 #include "sim/wcs.h"
 
@@ -114,10 +115,16 @@ SkyPipeline::SkyPipeline(const SkyScenario& scenario, std::shared_ptr<const SkyC
       detector_(detector),
       scene_(SceneOf(scenario_)) {
   renderer_ = std::make_unique<sim::SkyRenderer>(catalog_->catalog, *catalog_->index, camera_, *psf_, detector_);
+  ApplyObservation(scenario_, catalog_->catalog, 0, &scene_);
 }
 
 sim::SkyFrame SkyPipeline::RenderFrame(uint64_t frame_index) const {
-  return RenderScene(scene_, 0, frame_index, scenario_.threads);
+  if (!scenario_.observation) return RenderScene(scene_, 0, frame_index, scenario_.threads);
+  sim::SkyScene scene = scene_;  // frame k at t0 + k·frame_interval_s
+  ApplyObservation(scenario_, catalog_->catalog, frame_index, &scene);
+  sim::SkyFrame f = RenderScene(scene, 0, frame_index, scenario_.threads);
+  f.frame.meta.timestamp_utc = FrameStartUtc(scenario_, frame_index);
+  return f;
 }
 
 sim::SkyFrame SkyPipeline::RenderScene(const sim::SkyScene& scene, uint64_t trial, uint64_t frame_index, int threads) const {
@@ -144,11 +151,17 @@ std::vector<std::string> SkyPipeline::WriteFrame(const sim::SkyFrame& f, const s
   files.fits_cards = sim::MakeWcsCards(camera_, scene_.attitude, f.frame.meta.origin_x_px, f.frame.meta.origin_y_px, &wcs);
   files.exr_layers = {{"expected_e", &f.expected_e}, {"expected_star_e", &f.expected_star_e}};
   files.truth_json = sim::SkyTruthJson(TruthContext(), f, wcs);
+  const auto place = FrameApparentPlace(scenario_, catalog_->catalog, static_cast<uint64_t>(f.frame.meta.frame_index));
+  if (place) {
+    files.truth_json["observation"] = ObservationTruthJson(scenario_, *place, catalog_->catalog, scene_.attitude);
+    for (auto& card : ObservationFitsCards(scenario_, *place)) files.fits_cards.push_back(std::move(card));
+  }
   if (o.preview) files.preview = PreviewOf(f);
   if (o.truth) {
     files.truth_csv = sim::FormatTruthCsv(catalog_->catalog, f.stars,
                                           {"scenario hash " + ScenarioHash(scenario_) + ", seed " + std::to_string(scenario_.seed) +
-                                           ", frame " + std::to_string(f.frame.meta.frame_index) + ", starsim " + kVersion});
+                                           ", frame " + std::to_string(f.frame.meta.frame_index) + ", starsim " + kVersion},
+                                          place ? &*place : nullptr, scenario_.observation && scenario_.observation->apparent_place);
   }
   return sim::WriteFrameFiles(out_dir, stem, files, o.formats());
 }

@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "core/hash.h"
 #include "core/units.h"
+#include "scenarios/observation_section.h"
 #include "scenarios/sections.h"
 
 namespace starsim::scenarios {
@@ -67,6 +68,7 @@ SkyScenario ParseSkyScenario(const std::string& yaml_text, const std::string& so
   ParsePsf(top.Child("psf"), &sc.psf);
   ParseDetector(top.Child("detector"), &sc.detector);
   ParseOutput(top.Child("output"), &sc.output, OutputOf::kSky);
+  sc.observation = ParseObservation(top, sc.frames);
 
   const auto window = top.NumberList("window_px", 4, 0.0, 65536.0);
   if (!window.empty()) {
@@ -82,7 +84,8 @@ SkyScenario ParseSkyScenario(const std::string& yaml_text, const std::string& so
     }
   }
   top.RejectUnknown({"kind", "seed", "frames", "threads", "exposure_s", "sky_background_vmag_per_arcsec2",
-                     "catalog", "attitude", "camera", "psf", "detector", "output", "window_px"});
+                     "catalog", "attitude", "camera", "psf", "detector", "output", "window_px",
+                     "observation", "observer", "apparent_place"});
   YAML::Emitter emitter;
   emitter << root;
   sc.canonical_text = emitter.c_str();
