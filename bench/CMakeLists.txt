@@ -21,3 +21,5 @@ target_link_libraries(lens_bench PRIVATE starsim::scenarios starsim_bench_main s
 add_executable(study_bench study_bench.cc)
 target_link_libraries(study_bench PRIVATE starsim::scenarios starsim_bench_main starsim_warnings)
 target_compile_definitions(study_bench PRIVATE STARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(star_id_bench star_id_bench.cc)
+target_link_libraries(star_id_bench PRIVATE starsim::calib starsim::sim starsim_bench_main starsim_warnings)
