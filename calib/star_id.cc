@@ -173,7 +173,7 @@ class Solver {
     r->attitude = a;
     RaDecRollFromRotation(a.R_sensor_from_icrs, &r->ra_rad, &r->dec_rad, &r->roll_rad);
     r->matches.clear();
-    double sum2 = 0;
+    double sum2 = 0, chi2 = 0;
     for (const auto& [c, s] : pairs) {
       const StarIdCatalogStar& cat = db_.stars()[proj[s].star];
       const auto p = camera_.PixelFromSensorDirection(a.R_sensor_from_icrs * cat.u_icrs);
@@ -181,8 +181,11 @@ class Solver {
       m.centroid = stars_[c].index, m.catalog_id = cat.id, m.v_mag = cat.v_mag;
       if (p) m.residual_x_px = stars_[c].p_px.x() - p->x(), m.residual_y_px = stars_[c].p_px.y() - p->y();
       sum2 += m.residual_x_px * m.residual_x_px + m.residual_y_px * m.residual_y_px;
+      const Eigen::Vector2d d(m.residual_x_px, m.residual_y_px);
+      chi2 += d.dot(stars_[c].cov_px2.ldlt().solve(d));
       r->matches.push_back(m);
     }
+    r->chi2_per_dof = pairs.size() > 2 ? chi2 / static_cast<double>(2 * pairs.size() - 3) : 0;
     r->residual_rms_px = std::sqrt(sum2 / static_cast<double>(std::max<size_t>(1, pairs.size())));
   }
 

@@ -91,6 +91,11 @@ struct StarIdResult {
   double ra_rad = 0, dec_rad = 0, roll_rad = 0;  // boresight and roll (sim/attitude.h convention)
   std::vector<StarIdMatch> matches;  // every identified star
   double residual_rms_px = 0;
+  // Σ rᵀ C⁻¹ r / (2 n − 3) over the matches: ≈ 1 when the camera model and
+  // the centroid covariances are right. Above 1 the covariance is too
+  // optimistic (e.g. a lens distortion the assumed camera lacks); scaling
+  // attitude.cov_rad2 by it is the usual remedy.
+  double chi2_per_dof = 0;
   double false_match_probability = 1;  // min(1, H P_1)
   double log10_false_match_probability = 0;
   int hypotheses = 0;              // H

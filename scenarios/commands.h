@@ -28,6 +28,8 @@ Command AddMergeCommand(CLI::App& parent);      // run_command.cc (`merge SHARD_
 Command AddDatasetCommand(CLI::App& parent);    // run_command.cc (`dataset SCENARIO`)
 Command AddCaptureCommand(CLI::App& parent);    // capture_command.cc (`capture`, V4L2 and raw import)
 Command AddCentroidCommand(CLI::App& parent);   // centroid_command.cc (`centroid --frames DIR`)
+Command AddSolveCommand(CLI::App& parent);      // solve_command.cc (`solve --frames DIR`)
+Command AddStarIdCommand(CLI::App& parent);     // solve_command.cc (`star-id database`)
 
 // Every command, the default (render) first.
 inline std::vector<Command> AddAllCommands(CLI::App& parent) {
@@ -43,6 +45,8 @@ inline std::vector<Command> AddAllCommands(CLI::App& parent) {
   commands.push_back(AddDatasetCommand(parent));
   commands.push_back(AddCaptureCommand(parent));
   commands.push_back(AddCentroidCommand(parent));
+  commands.push_back(AddSolveCommand(parent));
+  commands.push_back(AddStarIdCommand(parent));
   return commands;
 }
 

@@ -3317,3 +3317,26 @@
   setup: 'mkdir -p {dir}/a && printf ''{"kind": 9e999}'' > {dir}/a/study.json'
   status: 2
   stderr: '{dir}/a/study.json: damaged study.json: not JSON (got [json.exception.out_of_range.406] number overflow parsing ''9e999''; accepted: the study.json starsim wrote)'
+- name: solve_missing_frames_option
+  args: solve -o {dir}/out
+  status: 2
+  stderr: 'command line: --frames: required (accepted: a folder of FITS frames)'
+- name: solve_foreign_database
+  args: solve --frames {dir}/frames --database {dir}/db.sid -o {dir}/out
+  setup: mkdir -p {dir}/frames && echo 'SIMPLE  =                    T' > {dir}/db.sid
+  status: 2
+  stderr: '{dir}/db.sid: star-id database: not a starsim star-id database (wrong magic) (accepted: a file written by `starsim star-id database`)'
+- name: solve_corrupt_database
+  args: solve --frames {dir}/frames --database {dir}/db.sid -o {dir}/out
+  setup: mkdir -p {dir}/frames && {bin} star-id database -o {dir}/db.sid > /dev/null && printf 'U' | dd of={dir}/db.sid bs=1 seek=1000 conv=notrunc 2> /dev/null
+  status: 2
+  stderr: '{dir}/db.sid: checksum: star-id database is corrupt (checksum mismatch)'
+- name: solve_truncated_database
+  args: solve --frames {dir}/frames --database {dir}/db.sid -o {dir}/out
+  setup: mkdir -p {dir}/frames && {bin} star-id database -o {dir}/full.sid > /dev/null && head -c 5000 {dir}/full.sid > {dir}/db.sid
+  status: 2
+  stderr: '{dir}/db.sid: star-id database: size does not match its header (truncated?)'
+- name: star_id_database_missing_output
+  args: star-id database
+  status: 2
+  stderr: 'command line: -o: required (accepted: the database file to write)'
