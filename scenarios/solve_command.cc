@@ -4,11 +4,12 @@
 //
 //   starsim star-id database [--catalog FILE --catalog-format starsim-csv|hip_main|bsc5]
 //                            [--camera SCENARIO.yaml] -o FILE [--verify-mag 7] [--pattern-mag 6]
-//   starsim solve --frames DIR [--database FILE] [--camera SCENARIO.yaml] [-o DIR] [--track]
+//   starsim solve --frames DIR [--database FILE] [--camera SCENARIO.yaml] [-o DIR] [--track] [--ignore-distortion]
 //                 [--read-noise-e 5] [--k-sigma 5.5]
 //
 // The camera is the `camera:` section of a scenario file (default: the
-// embedded default scenario's). Without --database, solve builds the
+// embedded default scenario's) with the Seidel lens's W311 distortion as the
+// renderer applies it (--ignore-distortion: without). Without --database, solve builds the
 // database from the embedded catalog for that camera (about 0.3 s).
 // solve writes solve.csv (one row per frame) and solve.json (the same plus
 // the matched stars and the covariance) atomically. A frame that is not
@@ -29,6 +30,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "detector/fits_io.h"
+#include "optics/seidel.h"
 #include "scenarios/commands.h"
 #include "scenarios/scenario.h"
 #include "sim/catalog.h"
@@ -38,8 +40,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-optics::CameraParams CameraFrom(const std::string& scenario_path) {
-  return (scenario_path.empty() ? DefaultSkyScenario() : LoadSkyScenario(scenario_path)).camera;
+// The camera as the scenario renders it: a Seidel lens's W311 adds its
+// distortion (optics/seidel.h), which a calibrated tracker knows. With
+// ignore_distortion the solver assumes a distortion-free camera instead.
+optics::CameraParams CameraFrom(const std::string& scenario_path, bool ignore_distortion = false) {
+  SkyScenario sc = scenario_path.empty() ? DefaultSkyScenario() : LoadSkyScenario(scenario_path);
+  if (ignore_distortion) {
+    sc.camera.distortion = optics::DistortionParams{};
+  } else if (sc.psf.model == "seidel") {
+    sc.camera.distortion = optics::DistortionWithSeidelW311(sc.camera, sc.psf.w311_m, sc.source_name);
+  }
+  return sc.camera;
 }
 
 std::vector<calib::StarIdCatalogStar> StarIdCatalog(const sim::Catalog& c) {
@@ -81,7 +92,7 @@ int RunDatabase(const DatabaseArgs& a) {
 
 struct SolveArgs {
   std::string frames_dir, database, camera, out_dir = "solve";
-  bool track = false;
+  bool track = false, ignore_distortion = false;
   double read_noise_e = 5.0, k_sigma = 5.5;
 };
 
@@ -135,7 +146,7 @@ int RunSolve(const SolveArgs& a) {
     throw InputError("command line", "--read-noise-e", "out of range", FormatValue(a.read_noise_e), "[0, 1e4] e-");
   }
   if (!(a.k_sigma >= 1 && a.k_sigma <= 1000)) throw InputError("command line", "--k-sigma", "out of range", FormatValue(a.k_sigma), "[1, 1000]");
-  const optics::Camera camera(CameraFrom(a.camera));
+  const optics::Camera camera(CameraFrom(a.camera, a.ignore_distortion));
   const calib::StarIdDatabase db = a.database.empty() ? BuildDatabase("", "", camera.params(), {}) : calib::StarIdDatabase::Load(a.database);
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(a.frames_dir)) {
@@ -220,6 +231,7 @@ Command AddSolveCommand(CLI::App& parent) {
   c->add_option("--database", a->database, "Star-id database (default: built from the embedded catalog for the camera)");
   c->add_option("--camera", a->camera, "Scenario file whose camera: section the solver assumes (default: the embedded default)");
   c->add_option("-o,--output", a->out_dir, "Output directory (solve.csv, solve.json)")->capture_default_str();
+  c->add_flag("--ignore-distortion", a->ignore_distortion, "Assume a distortion-free camera (not the scenario's lens distortion)");
   c->add_flag("--track", a->track, "Use the previous frame's attitude as a prior (tracking mode)");
   c->add_option("--read-noise-e", a->read_noise_e, "Read noise, e- rms, for the centroid covariance")->capture_default_str();
   c->add_option("--k-sigma", a->k_sigma, "Detection threshold, x the smoothed noise")->capture_default_str();
