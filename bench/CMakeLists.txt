@@ -23,3 +23,5 @@ target_link_libraries(study_bench PRIVATE starsim::studies starsim_bench_main st
 target_compile_definitions(study_bench PRIVATE STARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(apparent_bench apparent_bench.cc)  # apparent place per frame (issue 19)
 target_link_libraries(apparent_bench PRIVATE starsim::sim starsim_bench_main starsim_warnings)
+add_executable(star_id_bench star_id_bench.cc)
+target_link_libraries(star_id_bench PRIVATE starsim::calib starsim::sim starsim_bench_main starsim_warnings)
