@@ -218,40 +218,59 @@ struct UnionFind {
   }
 };
 
-}  // namespace
+// Noise of the [1 2 1]⊗[1 2 1]/16-smoothed image over that of white noise.
+constexpr float kSmoothNoise = 0.375f;
 
-DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions& o) {
-  if (!(o.k_sigma > 0) || !std::isfinite(o.k_sigma)) {
-    throw InputError("detection options", "k_sigma", "must be positive", FormatValue(o.k_sigma), "(0, 100]");
-  }
-  if (o.tile_px < 8 || o.tile_px % 2) {
-    throw InputError("detection options", "tile_px", "must be even and >= 8", std::to_string(o.tile_px), "even, [8, 4096]");
-  }
-  DetectionResult result;
-  result.saturated_px = ValidateFrame(frame);
-  const int w = frame.width() / 2, h = frame.height() / 2;
+using HotList = std::vector<std::pair<int64_t, float>>;
+
+// Background and noise per tile of tb × tb bins (DetectStars step 2).
+struct TileMesh {
+  int tb = 0, ntx = 0, nty = 0;
+  std::vector<float> bg, sigma;
+};
+
+// A connected component above threshold: bounding box, area and binned peak.
+struct Component {
+  int area = 0, bx0 = 1 << 30, by0 = 1 << 30, bx1 = -1, by1 = -1;
+  float peak = -1e30f;
+  int px = 0, py = 0;
+};
+
+struct Candidate {
+  double xl, yl, snr;
+  int area;
+  double bg_px, sigma_px;
+};
+
+// Work vectors of the per-component search, reused between components.
+struct ComponentScratch {
+  std::vector<double> region, box;
+  std::vector<int> peaks;
+};
+
+// Step 1: 2×2 bins of the w × h binned image, electrons.
+void BinFrame(const detector::Frame& frame, int w, int h, std::vector<float>* bin) {
   const float inv_gain = static_cast<float>(1.0 / frame.meta.gain_dn_per_e);
   const float black4 = static_cast<float>(4.0 * frame.meta.black_level_dn);
-  // 1. 2×2 bins, electrons.
-  // Work images reused between calls on this thread: a fresh 25 MB of
-  // zero-filled pages per frame costs more than the detection itself.
-  thread_local std::vector<float> bin, sub, tmp, smooth;
-  thread_local std::vector<int> label;
-  const size_t npx = static_cast<size_t>(w) * h;
-  bin.resize(npx), sub.resize(npx), tmp.resize(npx), smooth.resize(npx), label.resize(npx);
   for (int y = 0; y < h; ++y) {
     const uint16_t* r0 = &frame.dn.data[static_cast<size_t>(2 * y) * frame.width()];
     const uint16_t* r1 = r0 + frame.width();
-    float* out = &bin[static_cast<size_t>(y) * w];
+    float* out = &(*bin)[static_cast<size_t>(y) * w];
     for (int x = 0; x < w; ++x) {
       const int s = r0[2 * x] + r0[2 * x + 1] + r1[2 * x] + r1[2 * x + 1];
       out[x] = (static_cast<float>(s) - black4) * inv_gain;
     }
   }
-  // 2. Background and noise per tile.
-  const int tb = o.tile_px / 2;
-  const int ntx = (w + tb - 1) / tb, nty = (h + tb - 1) / tb;
-  std::vector<float> tile_bg(static_cast<size_t>(ntx) * nty), tile_sigma(tile_bg.size());
+}
+
+// Step 2: background and noise per tile, median-filtered over the mesh.
+TileMesh EstimateTiles(const std::vector<float>& bin, int w, int h, const DetectionOptions& o) {
+  TileMesh m;
+  m.tb = o.tile_px / 2;
+  const int tb = m.tb;
+  m.ntx = (w + tb - 1) / tb, m.nty = (h + tb - 1) / tb;
+  const int ntx = m.ntx, nty = m.nty;
+  m.bg.resize(static_cast<size_t>(ntx) * nty), m.sigma.resize(m.bg.size());
   std::vector<float> values;
   for (int ty = 0; ty < nty; ++ty) {
     for (int tx = 0; tx < ntx; ++tx) {
@@ -263,8 +282,8 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
         for (int x = x0; x < x1; x += step) values.push_back(bin[static_cast<size_t>(y) * w + x]);
       }
       const auto [bg, sigma] = MedianAndSigma(values);
-      tile_bg[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(bg);
-      tile_sigma[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(std::max(sigma, 1e-3));
+      m.bg[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(bg);
+      m.sigma[static_cast<size_t>(ty) * ntx + tx] = static_cast<float>(std::max(sigma, 1e-3));
     }
   }
   // The tile estimates from ≈ 256 samples scatter by 8 % (median) and 4.4 %
@@ -274,29 +293,25 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
   // mesh (SExtractor's BACK_FILTERSIZE = 3) cuts the scatter by ≈ 2.5, keeps
   // gradients and rejects a tile biased by a bright star.
   if (o.mesh_filter) {
-    MedianFilterMesh(&tile_bg, ntx, nty);
-    MedianFilterMesh(&tile_sigma, ntx, nty);
+    MedianFilterMesh(&m.bg, ntx, nty);
+    MedianFilterMesh(&m.sigma, ntx, nty);
   }
-  {
-    std::vector<float> b(tile_bg), s(tile_sigma);
-    result.background_e = MedianAndSigma(b).first / 4.0;
-    result.noise_e = MedianAndSigma(s).first / 2.0;
-  }
-  // 2b. Hot pixels and cosmic-ray hits: a raw pixel far above its noise and
-  // more than 4× brighter (above background) than each of its 8 neighbours
-  // cannot be a star, whose PSF puts at least half the peak into a
-  // same-colour diagonal neighbour. Its excess over the neighbours' median is
-  // taken out of its bin, so it neither makes a detection nor hides a star.
-  thread_local std::vector<std::pair<int64_t, float>> hot_list;
-  hot_list.clear();
-  result.hot_px = RemoveHotPixels(frame, tb, ntx, tile_bg, tile_sigma, o.same_colour_ratio, &bin, &hot_list);
-  // 3. Background-subtracted, smoothed [1 2 1]⊗[1 2 1]/16.
-  // Borders the smoothing does not reach stay zero.
+  return m;
+}
+
+// Step 3: background-subtracted (sub), smoothed [1 2 1]⊗[1 2 1]/16 (smooth).
+// Borders the smoothing does not reach stay zero.
+void SubtractAndSmooth(const std::vector<float>& bin, const TileMesh& m, int w, int h, std::vector<float>* sub_out,
+                       std::vector<float>* tmp_out, std::vector<float>* smooth_out) {
+  std::vector<float>& sub = *sub_out;
+  std::vector<float>& tmp = *tmp_out;
+  std::vector<float>& smooth = *smooth_out;
+  const int tb = m.tb, ntx = m.ntx;
   for (int y = 0; y < h; ++y) tmp[static_cast<size_t>(y) * w] = tmp[static_cast<size_t>(y) * w + w - 1] = 0.0f;
   std::fill(smooth.begin(), smooth.begin() + w, 0.0f);
   std::fill(smooth.end() - w, smooth.end(), 0.0f);
   for (int y = 0; y < h; ++y) {
-    const float* trow = &tile_bg[static_cast<size_t>(y / tb) * ntx];
+    const float* trow = &m.bg[static_cast<size_t>(y / tb) * ntx];
     for (int tx = 0; tx < ntx; ++tx) {
       const float b = trow[tx];
       for (int x = tx * tb; x < std::min(w, (tx + 1) * tb); ++x) sub[static_cast<size_t>(y) * w + x] = bin[static_cast<size_t>(y) * w + x] - b;
@@ -314,15 +329,20 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
     float* out = &smooth[static_cast<size_t>(y) * w];
     for (int x = 0; x < w; ++x) out[x] = 0.25f * a[x] + 0.5f * b[x] + 0.25f * c[x];
   }
-  // 4. Threshold (white noise: the kernel scales σ by 0.375) and 8-connected labels.
-  constexpr float kSmoothNoise = 0.375f;
-  const float k = static_cast<float>(o.k_sigma) * kSmoothNoise;
+}
+
+// Step 4: threshold (white noise: the kernel scales σ by 0.375) and
+// 8-connected labels (-1: below threshold; else a union-find element of uf).
+void LabelAboveThreshold(const std::vector<float>& smooth, const TileMesh& m, int w, int h, double k_sigma,
+                         std::vector<int>* label_out, UnionFind* uf) {
+  std::vector<int>& label = *label_out;
+  const int tb = m.tb, ntx = m.ntx;
+  const float k = static_cast<float>(k_sigma) * kSmoothNoise;
   std::fill(label.begin(), label.end(), -1);
-  UnionFind uf;
   std::vector<float> thr_row(static_cast<size_t>(w));
   for (int y = 1; y + 1 < h; ++y) {
     if (y == 1 || y % tb == 0) {
-      const float* srow = &tile_sigma[static_cast<size_t>(y / tb) * ntx];
+      const float* srow = &m.sigma[static_cast<size_t>(y / tb) * ntx];
       for (int x = 0; x < w; ++x) thr_row[x] = k * srow[x / tb];
     }
     for (int x = 1; x + 1 < w; ++x) {
@@ -332,204 +352,288 @@ DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions
       for (const size_t j : {i - 1, i - w - 1, i - w, i - w + 1}) {
         if (label[j] < 0) continue;
         if (l < 0) l = label[j];
-        else uf.Unite(l, label[j]);
+        else uf->Unite(l, label[j]);
       }
-      label[i] = l >= 0 ? l : uf.Make();
+      label[i] = l >= 0 ? l : uf->Make();
     }
   }
+}
+
+// Step 5a: bounding box, area and binned peak of every component.
+std::vector<Component> ComponentBoxes(const std::vector<int>& label, const std::vector<float>& smooth, int w, int h,
+                                      UnionFind* uf) {
+  std::vector<Component> comps(uf->parent.size());
+  for (int y = 1; y + 1 < h; ++y) {
+    for (int x = 1; x + 1 < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (label[i] < 0) continue;
+      Component& c = comps[uf->Find(label[i])];
+      ++c.area;
+      c.bx0 = std::min(c.bx0, x), c.bx1 = std::max(c.bx1, x), c.by0 = std::min(c.by0, y), c.by1 = std::max(c.by1, y);
+      if (smooth[i] > c.peak) c.peak = smooth[i], c.px = x, c.py = y;
+    }
+  }
+  return comps;
+}
+
+// The excess taken out of a hot pixel (0 for any other pixel).
+double HotTake(const HotList& hot_list, int width, int x, int y) {
+  const int64_t key = static_cast<int64_t>(y) * width + x;
+  const auto it = std::lower_bound(hot_list.begin(), hot_list.end(), std::make_pair(key, -1e30f));
+  return it != hot_list.end() && it->first == key ? it->second : 0.0;
+}
+
+// Step 5b: the full-resolution excess over bg_px in the frame pixels
+// [x0, x1] × [y0, y1], hot pixels taken out as in the bins (region, rw × rh),
+// and its 2×2 box sums (box, (rw − 1) × (rh − 1)): box (x, y) covers pixels
+// x..x+1, y..y+1 and is centred on the pixel corner (x0 + x + 1, y0 + y + 1).
+// Returns the largest box sum (at least 1e-30).
+double BoxSums(const detector::Frame& frame, const HotList& hot_list, double bg_px, int x0, int y0, int x1, int y1,
+               std::vector<double>* region_out, std::vector<double>* box_out) {
+  std::vector<double>& region = *region_out;
+  std::vector<double>& box = *box_out;
+  const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
+  const int width = frame.width();
+  const int rw = x1 - x0 + 1, rh = y1 - y0 + 1;
+  region.assign(static_cast<size_t>(rw) * rh, 0.0);
+  for (int y = 0; y < rh; ++y) {
+    for (int x = 0; x < rw; ++x) region[y * rw + x] = (frame.dn.at(x0 + x, y0 + y) - black) / gain - bg_px;
+    // This row's hot pixels, as taken out of the bins.
+    const int64_t row0 = static_cast<int64_t>(y0 + y) * width;
+    auto it = std::lower_bound(hot_list.begin(), hot_list.end(), std::make_pair(row0 + x0, -1e30f));
+    for (; it != hot_list.end() && it->first <= row0 + x1; ++it) region[y * rw + (it->first - row0 - x0)] -= it->second;
+  }
+  const int bw = rw - 1, bh = rh - 1;
+  box.assign(static_cast<size_t>(bw) * bh, 0.0);
+  double box_max = 1e-30;
+  for (int y = 0; y < bh; ++y) {
+    for (int x = 0; x < bw; ++x) {
+      const double v = region[y * rw + x] + region[y * rw + x + 1] + region[(y + 1) * rw + x] + region[(y + 1) * rw + x + 1];
+      box[y * bw + x] = v;
+      box_max = std::max(box_max, v);
+    }
+  }
+  return box_max;
+}
+
+// Step 5c: the prominent local maxima of the bw × bh box image (indices into
+// box): above prominence_sigma·σ, beating the earlier boxes of the 3×3
+// neighbourhood strictly and the later ones or equal, and prominence_sigma·σ
+// above the median of the ring at radius 3.
+void ProminentMaxima(const std::vector<double>& box, int bw, int bh, double prominence_sigma, double sigma_box,
+                     std::vector<int>* peaks) {
+  peaks->clear();
+  std::array<double, 24> ring;
+  for (int y = 3; y + 3 < bh; ++y) {
+    for (int x = 3; x + 3 < bw; ++x) {
+      const double v = box[y * bw + x];
+      if (v <= prominence_sigma * sigma_box) continue;
+      bool is_max = true;
+      for (int dy = -1; dy <= 1 && is_max; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!dx && !dy) continue;
+          const double u = box[(y + dy) * bw + x + dx];
+          if ((dy < 0 || (dy == 0 && dx < 0)) ? u >= v : u > v) {
+            is_max = false;
+            break;
+          }
+        }
+      }
+      if (!is_max) continue;
+      int nr = 0;
+      for (int dy = -3; dy <= 3; ++dy) {
+        for (int dx = -3; dx <= 3; ++dx) {
+          if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[nr++] = box[(y + dy) * bw + x + dx];
+        }
+      }
+      std::nth_element(ring.begin(), ring.begin() + 12, ring.end());
+      if (v - ring[12] <= prominence_sigma * sigma_box) continue;
+      peaks->push_back(y * bw + x);
+    }
+  }
+}
+
+// Step 5d: peak–saddle test (the criterion of SExtractor's multi-threshold
+// deblending) on the box image: two maxima are two stars only if the
+// lower rises above the saddle (the highest level at which a path joins
+// them) by more than saddle_sigma·σ of a box sum and by more than
+// saddle_fraction of its height; otherwise they are one star (noise on a
+// flat, clipped or structured top) and the lower is dropped. The box
+// image is colour-neutral (every 2×2 box holds one R, two G and one B
+// pixel) and widens the PSF little (variance 0.25 px², against 0.5 px²
+// for [1 2 1]⊗[1 2 1]): two stars 3.5 px apart dip by 25 % between them
+// there, by 4 % in the smoothed image.
+// The lower peak of a pair is the one tested, and its highest saddle
+// with any higher peak is its key col (minimax paths are ultrametric),
+// so one pass over the key cols decides every pair, in O(A log A).
+void DeblendPeaks(const std::vector<double>& box, int bw, int bh, const DetectionOptions& o, double sigma_box,
+                  std::vector<int>* peaks_io) {
+  std::vector<int>& peaks = *peaks_io;
+  if (peaks.size() <= 1) return;
+  const std::vector<double> col = KeyCols(box, bw, bh, peaks);
+  size_t kept = 0;
+  for (size_t q = 0; q < peaks.size(); ++q) {
+    const double low = box[peaks[q]], dip = low - col[q];
+    if (dip <= o.saddle_sigma * sigma_box || dip <= o.saddle_fraction * low) continue;
+    peaks[kept++] = peaks[q];
+  }
+  peaks.resize(kept);
+}
+
+// Step 5: the candidates (one per star) of component c; see DetectStars.
+void ComponentCandidates(const detector::Frame& frame, const Component& c, const TileMesh& m,
+                         const std::vector<float>& sub, int w, const HotList& hot_list, const DetectionOptions& o,
+                         ComponentScratch* scratch, std::vector<Candidate>* candidates) {
+  const size_t t = static_cast<size_t>(c.py / m.tb) * m.ntx + c.px / m.tb;
+  const double bg_px = 0.25 * m.bg[t];
+  const double snr = c.peak / (m.sigma[t] * kSmoothNoise);
+  const int x0 = std::max(2 * c.bx0 - 4, 0), x1 = std::min(2 * c.bx1 + 5, frame.width() - 1);
+  const int y0 = std::max(2 * c.by0 - 4, 0), y1 = std::min(2 * c.by1 + 5, frame.height() - 1);
+  const double box_max = BoxSums(frame, hot_list, bg_px, x0, y0, x1, y1, &scratch->region, &scratch->box);
+  const std::vector<double>& box = scratch->box;
+  const int bw = x1 - x0, bh = y1 - y0;
+  const double sigma_box = m.sigma[t];  // σ of a sum of 4 pixels, as a bin
+  const size_t before = candidates->size();
+  std::vector<int>& peaks = scratch->peaks;
+  ProminentMaxima(box, bw, bh, o.prominence_sigma, sigma_box, &peaks);
+  DeblendPeaks(box, bw, bh, o, sigma_box, &peaks);
+  for (const int pk : peaks) {
+    const int x = pk % bw, y = pk / bw;
+    double sx = 0, sy = 0, sw = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const double u = std::max(box[(y + dy) * bw + x + dx], 0.0);
+        sx += u * (x0 + x + dx + 1.0), sy += u * (y0 + y + dy + 1.0), sw += u;
+      }
+    }
+    // SNR: the binned peak's, scaled by this maximum's height.
+    candidates->push_back({sx / sw, sy / sw, snr * box[pk] / box_max, c.area, bg_px, 0.5 * m.sigma[t]});
+  }
+  if (candidates->size() == before) {
+    // Binned 3×3 moment about the binned peak.
+    double sx = 0, sy = 0, sw = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const float v = std::max(sub[static_cast<size_t>(c.py + dy) * w + c.px + dx], 0.0f);
+        sx += v * (c.px + dx + 0.5), sy += v * (c.py + dy + 0.5), sw += v;
+      }
+    }
+    candidates->push_back({sw > 0 ? 2.0 * sx / sw : 2.0 * (c.px + 0.5), sw > 0 ? 2.0 * sy / sw : 2.0 * (c.py + 0.5),
+                           snr, c.area, bg_px, 0.5 * m.sigma[t]});
+  }
+}
+
+// Step 6: the detection of a candidate, with its saturation flag; false
+// when it is sharper than a star (clusters of hot pixels the per-pixel test
+// leaves).
+bool CandidateDetection(const detector::Frame& frame, const Candidate& cand, const HotList& hot_list,
+                        const DetectionOptions& o, Detection* out) {
+  const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
+  const int max_dn = frame.MaxDn(), width = frame.width();
+  Detection& d = *out;
+  d.peak_x = std::clamp(static_cast<int>(std::floor(cand.xl)), 0, frame.width() - 1);
+  d.peak_y = std::clamp(static_cast<int>(std::floor(cand.yl)), 0, frame.height() - 1);
+  d.x_px = frame.meta.origin_x_px + cand.xl;
+  d.y_px = frame.meta.origin_y_px + cand.yl;
+  d.snr = cand.snr;
+  d.area_px = cand.area;
+  // Excess over the background with the hot pixels taken out.
+  auto excess = [&](int x, int y) {
+    return (frame.dn.at(x, y) - black) / gain - cand.bg_px - HotTake(hot_list, width, x, y);
+  };
+  int bx = d.peak_x, by = d.peak_y;
+  double best = -1e30;
+  for (int y = std::max(d.peak_y - 2, 0); y <= std::min(d.peak_y + 2, frame.height() - 1); ++y) {
+    for (int x = std::max(d.peak_x - 2, 0); x <= std::min(d.peak_x + 2, frame.width() - 1); ++x) {
+      d.saturated = d.saturated || frame.dn.at(x, y) >= max_dn;
+      const double v = excess(x, y);
+      if (v > best) best = v, bx = x, by = y;
+    }
+  }
+  if (!o.reject_sharp || d.saturated) return true;
+  double sum3 = 0;
+  for (int y = std::max(by - 1, 0); y <= std::min(by + 1, frame.height() - 1); ++y) {
+    for (int x = std::max(bx - 1, 0); x <= std::min(bx + 1, frame.width() - 1); ++x) {
+      sum3 += excess(x, y);
+    }
+  }
+  if (sum3 > 0 && best > o.sharp_fraction * sum3) return false;
+  // A warm pixel or a cluster of them (two adjacent hot pixels pass the
+  // per-pixel test): its 4 same-colour pixels 2 px away hold nothing,
+  // where a PSF of σ >= 0.9 px puts >= same_colour_fraction of its peak
+  // into them together, whatever the star's colour (0.9 at σ = 1.15 px).
+  // Dropped only when their sum falls short of that by 3σ of its noise.
+  if (o.same_colour_fraction > 0 && bx >= 2 && by >= 2 && bx + 2 < frame.width() && by + 2 < frame.height()) {
+    const double same = excess(bx - 2, by) + excess(bx + 2, by) + excess(bx, by - 2) + excess(bx, by + 2);
+    if (same < o.same_colour_fraction * best - 3.0 * 2.0 * cand.sigma_px) return false;
+  }
+  // The legacy 8-neighbour ratio (off by default: a very red or blue
+  // star's peak pixel stands 5–10× above its differently coloured neighbours).
+  const double neighbours = (sum3 - best) / 8.0;
+  return !(o.warm_ratio > 0 && best > o.warm_ratio * std::max(neighbours, 0.0));
+}
+
+}  // namespace
+
+DetectionResult DetectStars(const detector::Frame& frame, const DetectionOptions& o) {
+  if (!(o.k_sigma > 0) || !std::isfinite(o.k_sigma)) {
+    throw InputError("detection options", "k_sigma", "must be positive", FormatValue(o.k_sigma), "(0, 100]");
+  }
+  if (o.tile_px < 8 || o.tile_px % 2) {
+    throw InputError("detection options", "tile_px", "must be even and >= 8", std::to_string(o.tile_px), "even, [8, 4096]");
+  }
+  DetectionResult result;
+  result.saturated_px = ValidateFrame(frame);
+  const int w = frame.width() / 2, h = frame.height() / 2;
+  // 1. 2×2 bins, electrons.
+  // Work images reused between calls on this thread: a fresh 25 MB of
+  // zero-filled pages per frame costs more than the detection itself.
+  thread_local std::vector<float> bin, sub, tmp, smooth;
+  thread_local std::vector<int> label;
+  const size_t npx = static_cast<size_t>(w) * h;
+  bin.resize(npx), sub.resize(npx), tmp.resize(npx), smooth.resize(npx), label.resize(npx);
+  BinFrame(frame, w, h, &bin);
+  // 2. Background and noise per tile.
+  const TileMesh mesh = EstimateTiles(bin, w, h, o);
+  {
+    std::vector<float> b(mesh.bg), s(mesh.sigma);
+    result.background_e = MedianAndSigma(b).first / 4.0;
+    result.noise_e = MedianAndSigma(s).first / 2.0;
+  }
+  // 2b. Hot pixels and cosmic-ray hits: a raw pixel far above its noise and
+  // more than 4× brighter (above background) than each of its 8 neighbours
+  // cannot be a star, whose PSF puts at least half the peak into a
+  // same-colour diagonal neighbour. Its excess over the neighbours' median is
+  // taken out of its bin, so it neither makes a detection nor hides a star.
+  thread_local HotList hot_list;
+  hot_list.clear();
+  result.hot_px = RemoveHotPixels(frame, mesh.tb, mesh.ntx, mesh.bg, mesh.sigma, o.same_colour_ratio, &bin, &hot_list);
+  // 3. Background-subtracted, smoothed [1 2 1]⊗[1 2 1]/16.
+  SubtractAndSmooth(bin, mesh, w, h, &sub, &tmp, &smooth);
+  // 4. Threshold (white noise: the kernel scales σ by 0.375) and 8-connected labels.
+  UnionFind uf;
+  LabelAboveThreshold(smooth, mesh, w, h, o.k_sigma, &label, &uf);
   // 5. Per component: its bounding box, area and binned peak. Inside the box
   // the full-resolution image, hot pixels taken out as in the bins, is
   // summed over 2×2 boxes (colour-neutral on any Bayer mosaic) and searched
   // for prominent local maxima, one per star: a maximum beats the earlier
   // boxes of its 3×3 neighbourhood strictly and the later ones or equal (one
   // per flat saturated top) and rises prominence_sigma·σ above the median of
-  // the ring at radius 3 px; then the peak–saddle test below. The binned
+  // the ring at radius 3 px; then the peak–saddle test. The binned
   // stage keeps control of the false-alarm rate. A component without a
   // prominent maximum keeps its binned peak.
-  struct Component {
-    int area = 0, bx0 = 1 << 30, by0 = 1 << 30, bx1 = -1, by1 = -1;
-    float peak = -1e30f;
-    int px = 0, py = 0;
-  };
-  std::vector<Component> comps(uf.parent.size());
-  for (int y = 1; y + 1 < h; ++y) {
-    for (int x = 1; x + 1 < w; ++x) {
-      const size_t i = static_cast<size_t>(y) * w + x;
-      if (label[i] < 0) continue;
-      Component& c = comps[uf.Find(label[i])];
-      ++c.area;
-      c.bx0 = std::min(c.bx0, x), c.bx1 = std::max(c.bx1, x), c.by0 = std::min(c.by0, y), c.by1 = std::max(c.by1, y);
-      if (smooth[i] > c.peak) c.peak = smooth[i], c.px = x, c.py = y;
-    }
-  }
-  const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
-  const int max_dn = frame.MaxDn(), width = frame.width();
-  // The excess taken out of a hot pixel (0 for any other pixel).
-  auto hot_take = [&](int x, int y) -> double {
-    const int64_t key = static_cast<int64_t>(y) * width + x;
-    const auto it = std::lower_bound(hot_list.begin(), hot_list.end(), std::make_pair(key, -1e30f));
-    return it != hot_list.end() && it->first == key ? it->second : 0.0;
-  };
-  struct Candidate {
-    double xl, yl, snr;
-    int area;
-    double bg_px, sigma_px;
-  };
+  const std::vector<Component> comps = ComponentBoxes(label, smooth, w, h, &uf);
   std::vector<Candidate> candidates;
-  std::vector<double> region, box;
-  std::vector<int> peak_scratch;
+  ComponentScratch scratch;
   for (const Component& c : comps) {
     if (c.area < o.min_area_px || c.bx1 < 0) continue;
-    const size_t t = static_cast<size_t>(c.py / tb) * ntx + c.px / tb;
-    const double bg_px = 0.25 * tile_bg[t];
-    const double snr = c.peak / (tile_sigma[t] * kSmoothNoise);
-    const int x0 = std::max(2 * c.bx0 - 4, 0), x1 = std::min(2 * c.bx1 + 5, frame.width() - 1);
-    const int y0 = std::max(2 * c.by0 - 4, 0), y1 = std::min(2 * c.by1 + 5, frame.height() - 1);
-    const int rw = x1 - x0 + 1, rh = y1 - y0 + 1;
-    region.assign(static_cast<size_t>(rw) * rh, 0.0);
-    for (int y = 0; y < rh; ++y) {
-      for (int x = 0; x < rw; ++x) region[y * rw + x] = (frame.dn.at(x0 + x, y0 + y) - black) / gain - bg_px;
-      // This row's hot pixels, as taken out of the bins.
-      const int64_t row0 = static_cast<int64_t>(y0 + y) * width;
-      auto it = std::lower_bound(hot_list.begin(), hot_list.end(), std::make_pair(row0 + x0, -1e30f));
-      for (; it != hot_list.end() && it->first <= row0 + x1; ++it) region[y * rw + (it->first - row0 - x0)] -= it->second;
-    }
-    // 2×2 box sums at full resolution: box (x, y) covers pixels x..x+1,
-    // y..y+1 and is centred on the pixel corner (x0 + x + 1, y0 + y + 1).
-    const int bw = rw - 1, bh = rh - 1;
-    box.assign(static_cast<size_t>(bw) * bh, 0.0);
-    double box_max = 1e-30;
-    for (int y = 0; y < bh; ++y) {
-      for (int x = 0; x < bw; ++x) {
-        const double v = region[y * rw + x] + region[y * rw + x + 1] + region[(y + 1) * rw + x] + region[(y + 1) * rw + x + 1];
-        box[y * bw + x] = v;
-        box_max = std::max(box_max, v);
-      }
-    }
-    const double sigma_box = tile_sigma[t];  // σ of a sum of 4 pixels, as a bin
-    const size_t before = candidates.size();
-    std::vector<int>& peaks = peak_scratch;
-    peaks.clear();
-    std::array<double, 24> ring;
-    for (int y = 3; y + 3 < bh; ++y) {
-      for (int x = 3; x + 3 < bw; ++x) {
-        const double v = box[y * bw + x];
-        if (v <= o.prominence_sigma * sigma_box) continue;
-        bool is_max = true;
-        for (int dy = -1; dy <= 1 && is_max; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            if (!dx && !dy) continue;
-            const double u = box[(y + dy) * bw + x + dx];
-            if ((dy < 0 || (dy == 0 && dx < 0)) ? u >= v : u > v) {
-              is_max = false;
-              break;
-            }
-          }
-        }
-        if (!is_max) continue;
-        int nr = 0;
-        for (int dy = -3; dy <= 3; ++dy) {
-          for (int dx = -3; dx <= 3; ++dx) {
-            if (std::abs(dx) == 3 || std::abs(dy) == 3) ring[nr++] = box[(y + dy) * bw + x + dx];
-          }
-        }
-        std::nth_element(ring.begin(), ring.begin() + 12, ring.end());
-        if (v - ring[12] <= o.prominence_sigma * sigma_box) continue;
-        peaks.push_back(y * bw + x);
-      }
-    }
-    // Peak–saddle test (the criterion of SExtractor's multi-threshold
-    // deblending) on the box image: two maxima are two stars only if the
-    // lower rises above the saddle (the highest level at which a path joins
-    // them) by more than saddle_sigma·σ of a box sum and by more than
-    // saddle_fraction of its height; otherwise they are one star (noise on a
-    // flat, clipped or structured top) and the lower is dropped. The box
-    // image is colour-neutral (every 2×2 box holds one R, two G and one B
-    // pixel) and widens the PSF little (variance 0.25 px², against 0.5 px²
-    // for [1 2 1]⊗[1 2 1]): two stars 3.5 px apart dip by 25 % between them
-    // there, by 4 % in the smoothed image.
-    // The lower peak of a pair is the one tested, and its highest saddle
-    // with any higher peak is its key col (minimax paths are ultrametric),
-    // so one pass over the key cols decides every pair, in O(A log A).
-    if (peaks.size() > 1) {
-      const std::vector<double> col = KeyCols(box, bw, bh, peaks);
-      size_t kept = 0;
-      for (size_t q = 0; q < peaks.size(); ++q) {
-        const double low = box[peaks[q]], dip = low - col[q];
-        if (dip <= o.saddle_sigma * sigma_box || dip <= o.saddle_fraction * low) continue;
-        peaks[kept++] = peaks[q];
-      }
-      peaks.resize(kept);
-    }
-    for (const int pk : peaks) {
-      const int x = pk % bw, y = pk / bw;
-      double sx = 0, sy = 0, sw = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const double u = std::max(box[(y + dy) * bw + x + dx], 0.0);
-          sx += u * (x0 + x + dx + 1.0), sy += u * (y0 + y + dy + 1.0), sw += u;
-        }
-      }
-      // SNR: the binned peak's, scaled by this maximum's height.
-      candidates.push_back({sx / sw, sy / sw, snr * box[pk] / box_max, c.area, bg_px, 0.5 * tile_sigma[t]});
-    }
-    if (candidates.size() == before) {
-      // Binned 3×3 moment about the binned peak.
-      double sx = 0, sy = 0, sw = 0;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const float v = std::max(sub[static_cast<size_t>(c.py + dy) * w + c.px + dx], 0.0f);
-          sx += v * (c.px + dx + 0.5), sy += v * (c.py + dy + 0.5), sw += v;
-        }
-      }
-      candidates.push_back({sw > 0 ? 2.0 * sx / sw : 2.0 * (c.px + 0.5), sw > 0 ? 2.0 * sy / sw : 2.0 * (c.py + 0.5),
-                            snr, c.area, bg_px, 0.5 * tile_sigma[t]});
-    }
+    ComponentCandidates(frame, c, mesh, sub, w, hot_list, o, &scratch, &candidates);
   }
   // 6. Sharpness (clusters of hot pixels the per-pixel test leaves) and saturation.
   std::vector<Detection> found;
   for (const Candidate& cand : candidates) {
     Detection d;
-    d.peak_x = std::clamp(static_cast<int>(std::floor(cand.xl)), 0, frame.width() - 1);
-    d.peak_y = std::clamp(static_cast<int>(std::floor(cand.yl)), 0, frame.height() - 1);
-    d.x_px = frame.meta.origin_x_px + cand.xl;
-    d.y_px = frame.meta.origin_y_px + cand.yl;
-    d.snr = cand.snr;
-    d.area_px = cand.area;
-    // Excess over the background with the hot pixels taken out.
-    auto excess = [&](int x, int y) { return (frame.dn.at(x, y) - black) / gain - cand.bg_px - hot_take(x, y); };
-    int bx = d.peak_x, by = d.peak_y;
-    double best = -1e30;
-    for (int y = std::max(d.peak_y - 2, 0); y <= std::min(d.peak_y + 2, frame.height() - 1); ++y) {
-      for (int x = std::max(d.peak_x - 2, 0); x <= std::min(d.peak_x + 2, frame.width() - 1); ++x) {
-        d.saturated = d.saturated || frame.dn.at(x, y) >= max_dn;
-        const double v = excess(x, y);
-        if (v > best) best = v, bx = x, by = y;
-      }
-    }
-    if (o.reject_sharp && !d.saturated) {
-      double sum3 = 0;
-      for (int y = std::max(by - 1, 0); y <= std::min(by + 1, frame.height() - 1); ++y) {
-        for (int x = std::max(bx - 1, 0); x <= std::min(bx + 1, frame.width() - 1); ++x) {
-          sum3 += excess(x, y);
-        }
-      }
-      if (sum3 > 0 && best > o.sharp_fraction * sum3) continue;
-      // A warm pixel or a cluster of them (two adjacent hot pixels pass the
-      // per-pixel test): its 4 same-colour pixels 2 px away hold nothing,
-      // where a PSF of σ >= 0.9 px puts >= same_colour_fraction of its peak
-      // into them together, whatever the star's colour (0.9 at σ = 1.15 px).
-      // Dropped only when their sum falls short of that by 3σ of its noise.
-      if (o.same_colour_fraction > 0 && bx >= 2 && by >= 2 && bx + 2 < frame.width() && by + 2 < frame.height()) {
-        const double same = excess(bx - 2, by) + excess(bx + 2, by) + excess(bx, by - 2) + excess(bx, by + 2);
-        if (same < o.same_colour_fraction * best - 3.0 * 2.0 * cand.sigma_px) continue;
-      }
-      // The legacy 8-neighbour ratio (off by default: a very red or blue
-      // star's peak pixel stands 5–10× above its differently coloured neighbours).
-      const double neighbours = (sum3 - best) / 8.0;
-      if (o.warm_ratio > 0 && best > o.warm_ratio * std::max(neighbours, 0.0)) continue;
-    }
-    found.push_back(d);
+    if (CandidateDetection(frame, cand, hot_list, o, &d)) found.push_back(d);
   }
   std::sort(found.begin(), found.end(), [](const Detection& a, const Detection& b) { return a.snr > b.snr; });
   // Merge detections closer than 2.5 px (one star split by noise).

@@ -267,6 +267,177 @@ std::vector<Eigen::Matrix2d> Whitening(const std::vector<LabPoint>& points, doub
   return w;
 }
 
+
+// Coarse to fine: converge on an evenly thinned subset first (a fraction
+// of the cost per iteration), then polish on every point from there (a
+// few iterations). Staged from the coarse guess: first with the distortion
+// centre and the extended terms held (OA is weakly tied to the data when K
+// is small, and an early free OA can wander down the K–OA valley), then all
+// free.
+struct CoarseToFine {
+  const std::vector<LabPoint>* points = nullptr;
+  const std::vector<Eigen::Matrix2d>* whiten = nullptr;
+  std::vector<LabPoint> subset;  // thin: the thinned points, else empty
+  std::vector<Eigen::Matrix2d> subset_whiten;
+  bool thin = false;
+  LabFitOptions staged;  // o with OA and the extended terms held
+};
+
+// Kept at its address while any of its problems lives (the costs point into it).
+void MakeCoarseToFine(const std::vector<LabPoint>& points, const std::vector<Eigen::Matrix2d>& whiten,
+                      const LabFitOptions& o, size_t free_count, CoarseToFine* f) {
+  f->points = &points, f->whiten = &whiten;
+  f->thin = o.coarse_points > 0 && static_cast<int>(points.size()) > 2 * o.coarse_points &&
+            o.coarse_points >= static_cast<int>(free_count);
+  if (f->thin) {
+    const double step = static_cast<double>(points.size()) / o.coarse_points;
+    for (int k = 0; k < o.coarse_points; ++k) {
+      const auto i = static_cast<size_t>(k * step);
+      f->subset.push_back(points[i]);
+      f->subset_whiten.push_back(whiten[i]);
+    }
+  }
+  f->staged = o;
+  for (int i : {static_cast<int>(kOAx), static_cast<int>(kOAy), kFitK1P, kFitK2P, kFitKappaPl}) f->staged.fixed.push_back(i);
+}
+
+// One fit from start, staged and coarse to fine; keep receives the final problem.
+SolveOutcome SolveFrom(const CoarseToFine& f, const LabModelConstants& c, const LabFitOptions& o,
+                       const LabFitParams& start, std::unique_ptr<ceres::Problem>* keep) {
+  LabFitParams from = start;
+  const SolveOutcome first = f.thin ? Solve(f.subset, f.subset_whiten, c, f.staged, from, nullptr)
+                                    : Solve(*f.points, *f.whiten, c, f.staged, from, nullptr);
+  if (first.converged) from = first.params;
+  if (f.thin) {
+    const SolveOutcome coarse = Solve(f.subset, f.subset_whiten, c, o, from, nullptr);
+    if (coarse.converged) from = coarse.params;
+  }
+  SolveOutcome out = Solve(*f.points, *f.whiten, c, o, from, keep);
+  return out;
+}
+
+// The fit from o.initial and from o.multistarts random starts about it;
+// returns the best (its problem in problem) and lists every start's
+// outcome in starts (a start off the screen counts as failed).
+SolveOutcome MultiStartFit(const CoarseToFine& f, const LabModelConstants& c, const LabFitOptions& o,
+                           const std::vector<int>& free, std::vector<SolveOutcome>* starts,
+                           std::unique_ptr<ceres::Problem>* problem) {
+  SolveOutcome best = SolveFrom(f, c, o, o.initial, problem);
+  starts->push_back(best);
+  const CounterRng rng(o.seed, kMultistartStream);
+  for (int s = 0; s < o.multistarts; ++s) {
+    LabFitParams start = o.initial;
+    auto draws = rng.At(0, static_cast<uint64_t>(s), 0);
+    for (int i : free) {
+      const auto k = static_cast<size_t>(i);
+      const double half = 0.5 * (o.upper[k] - o.lower[k]);
+      start[k] = std::clamp(o.initial[k] + o.multistart_fraction * half * (2.0 * draws.Uniform() - 1.0), o.lower[k], o.upper[k]);
+    }
+    bool ok = true;
+    for (const auto& pt : *f.points) {
+      Eigen::Vector2d e;
+      double a;
+      ok = ok && PointResidual(o.model, start, c, pt, &e, &a);
+    }
+    if (!ok) {
+      starts->push_back({});
+      continue;
+    }
+    std::unique_ptr<ceres::Problem> p;
+    SolveOutcome out = SolveFrom(f, c, o, start, &p);
+    starts->push_back(out);
+    if (out.converged && out.cost < best.cost * (1 - 1e-9)) {
+      best = out;
+      *problem = std::move(p);
+    }
+  }
+  return best;
+}
+
+// Per-point residuals of r->params, their cost (eq. 2.36) and angle statistics.
+void FillResidualStats(const std::vector<LabPoint>& points, const LabModelConstants& c, const LabFitOptions& o,
+                       LabFitResult* r) {
+  double sum_e2 = 0, sum_a = 0, sum_a2 = 0;
+  for (const auto& pt : points) {
+    Eigen::Vector2d e;
+    double a = 0;
+    if (!PointResidual(o.model, r->params, c, pt, &e, &a)) e.setConstant(std::numeric_limits<double>::quiet_NaN());
+    r->residual_px.push_back(e);
+    r->residual_angle_rad.push_back(a);
+    sum_e2 += e.squaredNorm();
+    sum_a += a;
+    sum_a2 += a * a;
+    r->max_angle_rad = std::max(r->max_angle_rad, a);
+  }
+  r->cost_q_px2 = sum_e2 / r->points;  // eq. 2.36
+  r->rms_px = std::sqrt(r->cost_q_px2);
+  r->mean_angle_rad = sum_a / r->points;
+  r->rms_angle_rad = std::sqrt(sum_a2 / r->points);
+}
+
+// Multi-start agreement: the starts that reached the best cost, and how
+// far apart their models put the points.
+void FillStartAgreement(const std::vector<SolveOutcome>& starts, const SolveOutcome& best,
+                        const std::vector<LabPoint>& points, const LabModelConstants& c, const LabFitOptions& o,
+                        LabFitResult* r) {
+  r->starts = static_cast<int>(starts.size());
+  r->starts_at_best = 0;
+  for (const auto& s : starts) {
+    if (!(s.converged && s.cost <= best.cost * (1 + 1e-6) + 1e-9)) continue;
+    ++r->starts_at_best;
+    for (const auto& pt : points) {
+      Eigen::Vector2d a, b;
+      if (PredictSensorPx(o.model, s.params, c, pt.projector_px, &a) &&
+          PredictSensorPx(o.model, best.params, c, pt.projector_px, &b)) {
+        r->start_spread_px = std::max(r->start_spread_px, (a - b).norm());
+      }
+    }
+  }
+}
+
+// ceres::Covariance of the n parameters of problem's one block, in the
+// tangent space of the gauge (SubsetManifold); false when it fails.
+bool CeresCovariance(ceres::Problem* problem, int n, Eigen::MatrixXd* m) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.min_reciprocal_condition_number = 1e-20;
+  co.num_threads = 1;
+  ceres::Covariance cov(co);
+  std::vector<double*> blocks;
+  problem->GetParameterBlocks(&blocks);
+  const double* x = blocks.at(0);
+  const std::vector<std::pair<const double*, const double*>> pairs = {{x, x}};
+  if (!cov.Compute(pairs, problem)) return false;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm(n, n);
+  cov.GetCovarianceBlock(x, x, rm.data());
+  *m = rm;
+  return m->allFinite();
+}
+
+// r->covariance and r->sigma (n model parameters; zero when not computed).
+void FillCovariance(const LabFitOptions& o, int n, const std::vector<int>& free, const SolveOutcome& best,
+                    ceres::Problem* problem, LabFitResult* r) {
+  r->covariance = Eigen::MatrixXd::Zero(kLabFitParamCount, kLabFitParamCount);
+  const bool jacobian_finite = r->identifiability.singular_values.size() > 0 && r->identifiability.singular_values.allFinite();
+  if (!(o.compute_covariance && best.converged && jacobian_finite)) return;
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
+  bool ok = false;
+  if (o.model == LabModelKind::kThesis && o.ceres_covariance) {
+    ok = CeresCovariance(problem, n, &m);
+  } else {
+    // The same (JᵀJ)⁻¹ over the free parameters from the SVD of the
+    // column-normalised Jacobian (ceres's DENSE_SVD covariance crashes on
+    // the extended model in the installed Ceres 2.1).
+    ok = FreeCovariance(r->identifiability, free, &m);
+  }
+  if (ok) {
+    const double scale = o.scale_covariance_by_residual && r->dof > 0 ? r->chi2 / r->dof : 1.0;
+    r->covariance.topLeftCorner(n, n) = scale * m;
+    r->covariance_ok = true;
+    for (int i = 0; i < kLabFitParamCount; ++i) r->sigma[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, r->covariance(i, i)));
+  }
+}
+
 }  // namespace
 
 const char* LabFitParamName(int i) {
@@ -326,68 +497,12 @@ LabFitResult FitLabModel(const std::vector<LabPoint>& points, const LabModelCons
   const std::vector<int> free = FreeParams(n, o.fixed);
   const std::vector<Eigen::Matrix2d> whiten = Whitening(points, o.centroid_sigma_px);
 
-  // Coarse to fine: converge on an evenly thinned subset first (a fraction
-  // of the cost per iteration), then polish on every point from there (a
-  // few iterations).
-  std::vector<LabPoint> subset;
-  std::vector<Eigen::Matrix2d> subset_whiten;
-  const bool thin = o.coarse_points > 0 && static_cast<int>(points.size()) > 2 * o.coarse_points &&
-                    o.coarse_points >= static_cast<int>(free.size());
-  if (thin) {
-    const double step = static_cast<double>(points.size()) / o.coarse_points;
-    for (int k = 0; k < o.coarse_points; ++k) {
-      const auto i = static_cast<size_t>(k * step);
-      subset.push_back(points[i]);
-      subset_whiten.push_back(whiten[i]);
-    }
-  }
-  // Staged from the coarse guess: first with the distortion centre and the
-  // extended terms held (OA is weakly tied to the data when K is small, and
-  // an early free OA can wander down the K–OA valley), then all free.
-  LabFitOptions staged = o;
-  for (int i : {static_cast<int>(kOAx), static_cast<int>(kOAy), kFitK1P, kFitK2P, kFitKappaPl}) staged.fixed.push_back(i);
-  auto solve = [&](const LabFitParams& start, std::unique_ptr<ceres::Problem>* keep) {
-    LabFitParams from = start;
-    const SolveOutcome first = thin ? Solve(subset, subset_whiten, c, staged, from, nullptr)
-                                    : Solve(points, whiten, c, staged, from, nullptr);
-    if (first.converged) from = first.params;
-    if (thin) {
-      const SolveOutcome coarse = Solve(subset, subset_whiten, c, o, from, nullptr);
-      if (coarse.converged) from = coarse.params;
-    }
-    SolveOutcome out = Solve(points, whiten, c, o, from, keep);
-    return out;
-  };
+  // Coarse to fine and staged (CoarseToFine), from several starts.
+  CoarseToFine stages;
+  MakeCoarseToFine(points, whiten, o, free.size(), &stages);
   std::unique_ptr<ceres::Problem> problem;
-  SolveOutcome best = solve(o.initial, &problem);
-  std::vector<SolveOutcome> starts{best};
-  const CounterRng rng(o.seed, kMultistartStream);
-  for (int s = 0; s < o.multistarts; ++s) {
-    LabFitParams start = o.initial;
-    auto draws = rng.At(0, static_cast<uint64_t>(s), 0);
-    for (int i : free) {
-      const auto k = static_cast<size_t>(i);
-      const double half = 0.5 * (o.upper[k] - o.lower[k]);
-      start[k] = std::clamp(o.initial[k] + o.multistart_fraction * half * (2.0 * draws.Uniform() - 1.0), o.lower[k], o.upper[k]);
-    }
-    bool ok = true;
-    for (const auto& pt : points) {
-      Eigen::Vector2d e;
-      double a;
-      ok = ok && PointResidual(o.model, start, c, pt, &e, &a);
-    }
-    if (!ok) {
-      starts.push_back({});  // a start off the screen counts as failed
-      continue;
-    }
-    std::unique_ptr<ceres::Problem> p;
-    SolveOutcome out = solve(start, &p);
-    starts.push_back(out);
-    if (out.converged && out.cost < best.cost * (1 - 1e-9)) {
-      best = out;
-      problem = std::move(p);
-    }
-  }
+  std::vector<SolveOutcome> starts;
+  const SolveOutcome best = MultiStartFit(stages, c, o, free, &starts, &problem);
 
   LabFitResult r;
   r.model = o.model;
@@ -399,38 +514,8 @@ LabFitResult FitLabModel(const std::vector<LabPoint>& points, const LabModelCons
   r.free_params = static_cast<int>(free.size());
   r.dof = 2 * r.points - r.free_params;
   r.chi2 = 2.0 * best.cost;
-  double sum_e2 = 0, sum_a = 0, sum_a2 = 0;
-  for (const auto& pt : points) {
-    Eigen::Vector2d e;
-    double a = 0;
-    if (!PointResidual(o.model, r.params, c, pt, &e, &a)) e.setConstant(std::numeric_limits<double>::quiet_NaN());
-    r.residual_px.push_back(e);
-    r.residual_angle_rad.push_back(a);
-    sum_e2 += e.squaredNorm();
-    sum_a += a;
-    sum_a2 += a * a;
-    r.max_angle_rad = std::max(r.max_angle_rad, a);
-  }
-  r.cost_q_px2 = sum_e2 / r.points;  // eq. 2.36
-  r.rms_px = std::sqrt(r.cost_q_px2);
-  r.mean_angle_rad = sum_a / r.points;
-  r.rms_angle_rad = std::sqrt(sum_a2 / r.points);
-
-  // Multi-start agreement: the starts that reached the best cost, and how
-  // far apart their models put the points.
-  r.starts = static_cast<int>(starts.size());
-  r.starts_at_best = 0;
-  for (const auto& s : starts) {
-    if (!(s.converged && s.cost <= best.cost * (1 + 1e-6) + 1e-9)) continue;
-    ++r.starts_at_best;
-    for (const auto& pt : points) {
-      Eigen::Vector2d a, b;
-      if (PredictSensorPx(o.model, s.params, c, pt.projector_px, &a) &&
-          PredictSensorPx(o.model, best.params, c, pt.projector_px, &b)) {
-        r.start_spread_px = std::max(r.start_spread_px, (a - b).norm());
-      }
-    }
-  }
+  FillResidualStats(points, c, o, &r);
+  FillStartAgreement(starts, best, points, c, o, &r);
 
   for (int i : free) {
     const auto k = static_cast<size_t>(i);
@@ -444,42 +529,7 @@ LabFitResult FitLabModel(const std::vector<LabPoint>& points, const LabModelCons
                                                                   : MakeCost<kLabFitParamCount>(points, whiten, c));
     r.identifiability = Identify(cost.get(), r.params, n, 2 * r.points, FixedInModel(n, o.fixed));
   }
-
-  r.covariance = Eigen::MatrixXd::Zero(kLabFitParamCount, kLabFitParamCount);
-  const bool jacobian_finite = r.identifiability.singular_values.size() > 0 && r.identifiability.singular_values.allFinite();
-  if (o.compute_covariance && best.converged && jacobian_finite) {
-    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
-    bool ok = false;
-    if (o.model == LabModelKind::kThesis && o.ceres_covariance) {
-      // ceres::Covariance in the tangent space of the gauge (SubsetManifold).
-      ceres::Covariance::Options co;
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.min_reciprocal_condition_number = 1e-20;
-      co.num_threads = 1;
-      ceres::Covariance cov(co);
-      std::vector<double*> blocks;
-      problem->GetParameterBlocks(&blocks);
-      const double* x = blocks.at(0);
-      const std::vector<std::pair<const double*, const double*>> pairs = {{x, x}};
-      if (cov.Compute(pairs, problem.get())) {
-        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm(n, n);
-        cov.GetCovarianceBlock(x, x, rm.data());
-        m = rm;
-        ok = m.allFinite();
-      }
-    } else {
-      // The same (JᵀJ)⁻¹ over the free parameters from the SVD of the
-      // column-normalised Jacobian (ceres's DENSE_SVD covariance crashes on
-      // the extended model in the installed Ceres 2.1).
-      ok = FreeCovariance(r.identifiability, free, &m);
-    }
-    if (ok) {
-      const double scale = o.scale_covariance_by_residual && r.dof > 0 ? r.chi2 / r.dof : 1.0;
-      r.covariance.topLeftCorner(n, n) = scale * m;
-      r.covariance_ok = true;
-      for (int i = 0; i < kLabFitParamCount; ++i) r.sigma[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, r.covariance(i, i)));
-    }
-  }
+  FillCovariance(o, n, free, best, problem.get(), &r);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

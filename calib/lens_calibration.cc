@@ -437,118 +437,124 @@ std::string Signed(double v) {
   return b;
 }
 
-}  // namespace
 
-LensCalibrationResult FitLensModel(const LensSurveyOptics& o, std::vector<SurveyRecord>* records,
-                                   const LensCalibrationOptions& options) {
-  LensCalibrationResult res;
-  std::vector<Observation> obs;
-  std::vector<int> index;
-  for (size_t i = 0; i < records->size(); ++i) {
-    const SurveyRecord& r = (*records)[i];
-    if (r.status != SurveyStatus::kOk || !r.angles) continue;
-    obs.push_back({*r.angles, r.window, r.fit, Eigen::Matrix<double, 5, 5>::Identity()});
-    index.push_back(static_cast<int>(i));
+// Throws InputError when n images cannot constrain free_count parameters.
+void CheckImageCount(size_t n, int free_count) {
+  if (static_cast<int>(n) * 2 < free_count + 1) {
+    throw InputError("lens calibration", "images", "too few usable survey images", std::to_string(n),
+                     std::string(">= ") + std::to_string(free_count / 2 + 1) + " ok images with angle records");
   }
-  const int free_count = static_cast<int>(std::count(options.fixed.begin(), options.fixed.end(), false));
-  auto check_count = [&](size_t n) {
-    if (static_cast<int>(n) * 2 < free_count + 1) {
-      throw InputError("lens calibration", "images", "too few usable survey images", std::to_string(n),
-                       std::string(">= ") + std::to_string(free_count / 2 + 1) + " ok images with angle records");
-    }
-  };
-  check_count(obs.size());
-  double x[kLensParamCount];
-  for (int i = 0; i < kLensParamCount; ++i) x[i] = options.initial[i] / kScale[i];
-  const int threads = ResolveThreadCount(options.threads);
-  for (auto& ob : obs) ob.whiten = Whitening(o, options.initial, ob);
+}
 
-  // Stage 1: geometry from the chief ray (robust loss: a wrong angle record is an outlier).
-  const auto t0 = std::chrono::steady_clock::now();
-  {
-    ceres::Problem problem;
-    for (const auto& ob : obs) {
-      auto* cost = new ceres::NumericDiffCostFunction<GeometryResidual, ceres::CENTRAL, 2, kLensParamCount>(
-          new GeometryResidual{&o, &ob});
-      problem.AddResidualBlock(cost, new ceres::CauchyLoss(5.0), x);
-    }
-    std::vector<int> fixed;
-    for (int i = 0; i < kLensParamCount; ++i) {
-      const bool geometric = i == kLx || i == kLy || i == kW311 || i == kPsiI || i == kIx || i == kIy;
-      if (!geometric || options.fixed[i]) fixed.push_back(i);
-    }
-    FixParams(&problem, x, fixed);
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = 100;
-    so.num_threads = threads;
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+// Stage 1: the geometric parameters x from the chief ray (robust loss: a
+// wrong angle record is an outlier).
+void FitGeometry(const LensSurveyOptics& o, const std::vector<Observation>& obs, const LensCalibrationOptions& options,
+                 int threads, double* x) {
+  ceres::Problem problem;
+  for (const auto& ob : obs) {
+    auto* cost = new ceres::NumericDiffCostFunction<GeometryResidual, ceres::CENTRAL, 2, kLensParamCount>(
+        new GeometryResidual{&o, &ob});
+    problem.AddResidualBlock(cost, new ceres::CauchyLoss(5.0), x);
   }
-  // Mismatched angle records: centroids far from where their angles put them.
-  {
-    const LensParams p = FromX(x);
-    std::vector<Observation> kept;
-    std::vector<int> kept_index;
-    for (size_t k = 0; k < obs.size(); ++k) {
-      const ChiefRay c = PredictChiefRay(o, p, obs[k].angles);
-      const double miss = std::hypot(obs[k].measured.x_px - c.x_px, obs[k].measured.y_px - c.y_px);
-      if (!c.ok || miss > options.mismatch_px) {
-        SurveyRecord& r = (*records)[index[k]];
-        r.status = SurveyStatus::kMismatchedAngles;
-        r.reason = "spot " + FormatValue(miss) + " px from where its angle record puts it (> " +
-                   FormatValue(options.mismatch_px) + " px)";
-        ++res.mismatched;
-        continue;
-      }
-      kept.push_back(obs[k]);
-      kept_index.push_back(index[k]);
-    }
-    obs.swap(kept);
-    index.swap(kept_index);
-    check_count(obs.size());
-    for (auto& ob : obs) ob.whiten = Whitening(o, p, ob);
-  }
-  const auto t1 = std::chrono::steady_clock::now();
-  res.stage1_s = std::chrono::duration<double>(t1 - t0).count();
-
-  // Stage 2: all 13 against (μx, μy, σx, σy, ρ).
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  for (const auto& ob : obs) problem.AddResidualBlock(new ImageCost(&o, &ob), nullptr, x);
-  std::vector<int> fixed, free_index;
+  std::vector<int> fixed;
   for (int i = 0; i < kLensParamCount; ++i) {
-    if (options.fixed[i]) fixed.push_back(i); else free_index.push_back(i);
+    const bool geometric = i == kLx || i == kLy || i == kW311 || i == kPsiI || i == kIx || i == kIy;
+    if (!geometric || options.fixed[i]) fixed.push_back(i);
   }
   FixParams(&problem, x, fixed);
-  if (options.shape_stage) {
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = options.max_iterations;
-    so.num_threads = threads;
-    so.function_tolerance = 1e-6;  // and StopWhenConverged: Δχ² < 1 is well inside 1σ of every parameter
-    so.parameter_tolerance = 1e-8;
-    so.logging_type = ceres::SILENT;
-    StopWhenConverged stop;
-    so.callbacks.push_back(&stop);
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    res.iterations = static_cast<int>(summary.iterations.size());
-    for (const auto& it : summary.iterations) {
-      std::fprintf(stderr, "progress: lens model iteration %d: cost %.6g%s\n", it.iteration, it.cost, it.step_is_successful ? "" : " (step rejected)");
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 100;
+  so.num_threads = threads;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+}
+
+// Mismatched angle records: drops (and flags in records) the observations
+// whose centroids lie far from where their angles put them under x, then
+// re-whitens the rest at x.
+void DropMismatched(const LensSurveyOptics& o, const LensCalibrationOptions& options, const double* x,
+                    int free_count, std::vector<SurveyRecord>* records, std::vector<Observation>* obs,
+                    std::vector<int>* index, LensCalibrationResult* res) {
+  const LensParams p = FromX(x);
+  std::vector<Observation> kept;
+  std::vector<int> kept_index;
+  for (size_t k = 0; k < obs->size(); ++k) {
+    const ChiefRay c = PredictChiefRay(o, p, (*obs)[k].angles);
+    const double miss = std::hypot((*obs)[k].measured.x_px - c.x_px, (*obs)[k].measured.y_px - c.y_px);
+    if (!c.ok || miss > options.mismatch_px) {
+      SurveyRecord& r = (*records)[(*index)[k]];
+      r.status = SurveyStatus::kMismatchedAngles;
+      r.reason = "spot " + FormatValue(miss) + " px from where its angle record puts it (> " +
+                 FormatValue(options.mismatch_px) + " px)";
+      ++res->mismatched;
+      continue;
     }
-    std::fprintf(stderr, "progress: lens model stage 2: %d iterations, cost %.6g -> %.6g (%s)\n", res.iterations,
-                 summary.initial_cost, summary.final_cost, ceres::TerminationTypeToString(summary.termination_type));
+    kept.push_back((*obs)[k]);
+    kept_index.push_back((*index)[k]);
   }
-  // Covariance and identifiability from the Jacobian at the optimum.
+  obs->swap(kept);
+  index->swap(kept_index);
+  CheckImageCount(obs->size(), free_count);
+  for (auto& ob : *obs) ob.whiten = Whitening(o, p, ob);
+}
+
+// Stage 2 proper: the shape fit of every free parameter, logged to stderr.
+void SolveShape(ceres::Problem* problem, const LensCalibrationOptions& options, int threads,
+                LensCalibrationResult* res) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.num_threads = threads;
+  so.function_tolerance = 1e-6;  // and StopWhenConverged: Δχ² < 1 is well inside 1σ of every parameter
+  so.parameter_tolerance = 1e-8;
+  so.logging_type = ceres::SILENT;
+  StopWhenConverged stop;
+  so.callbacks.push_back(&stop);
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, problem, &summary);
+  res->iterations = static_cast<int>(summary.iterations.size());
+  for (const auto& it : summary.iterations) {
+    std::fprintf(stderr, "progress: lens model iteration %d: cost %.6g%s\n", it.iteration, it.cost, it.step_is_successful ? "" : " (step rejected)");
+  }
+  std::fprintf(stderr, "progress: lens model stage 2: %d iterations, cost %.6g -> %.6g (%s)\n", res->iterations,
+               summary.initial_cost, summary.final_cost, ceres::TerminationTypeToString(summary.termination_type));
+}
+
+// The three right singular vectors (columns of v) of the smallest singular
+// values sv, each as its three largest components over free_index.
+std::vector<std::string> WeakDirections(const Eigen::VectorXd& sv, const Eigen::MatrixXd& v,
+                                        const std::vector<int>& free_index) {
+  std::vector<std::string> out;
+  for (int k = static_cast<int>(sv.size()) - 1; k >= 0 && k >= static_cast<int>(sv.size()) - 3; --k) {
+    std::vector<std::pair<double, int>> parts;
+    for (int a = 0; a < static_cast<int>(free_index.size()); ++a) parts.push_back({v(a, k), free_index[a]});
+    std::sort(parts.begin(), parts.end(), [](auto& l, auto& r) { return std::fabs(l.first) > std::fabs(r.first); });
+    char head[96];
+    std::snprintf(head, sizeof head, "singular value %.3g (of max %.3g):", sv(k), sv(0));
+    std::string d = head;
+    for (size_t q = 0; q < std::min<size_t>(3, parts.size()); ++q) {
+      d.push_back(' ');
+      d.append(Signed(parts[q].first));
+      d.push_back(' ');
+      d.append(LensParamName(parts[q].second));
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+// χ², covariance and identifiability from the Jacobian at the optimum.
+void FillCovariance(ceres::Problem* problem, const std::vector<int>& free_index, int threads,
+                    LensCalibrationResult* res_out) {
+  LensCalibrationResult& res = *res_out;
   double cost = 0;
   std::vector<double> residuals;
   ceres::CRSMatrix crs;
   ceres::Problem::EvaluateOptions eo;
   eo.num_threads = threads;
-  problem.Evaluate(eo, &cost, &residuals, nullptr, &crs);
+  problem->Evaluate(eo, &cost, &residuals, nullptr, &crs);
   Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
   for (int r = 0; r < crs.num_rows; ++r) {
     for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) jac(r, crs.cols[k]) = crs.values[k];
@@ -584,25 +590,13 @@ LensCalibrationResult FitLensModel(const LensSurveyOptics& o, std::vector<Survey
       res.identifiability_note += note;
     }
   }
-  for (int k = static_cast<int>(sv.size()) - 1; k >= 0 && k >= static_cast<int>(sv.size()) - 3; --k) {
-    std::vector<std::pair<double, int>> parts;
-    for (int a = 0; a < static_cast<int>(free_index.size()); ++a) parts.push_back({svd.matrixV()(a, k), free_index[a]});
-    std::sort(parts.begin(), parts.end(), [](auto& l, auto& r) { return std::fabs(l.first) > std::fabs(r.first); });
-    char head[96];
-    std::snprintf(head, sizeof head, "singular value %.3g (of max %.3g):", sv(k), sv(0));
-    std::string d = head;
-    for (size_t q = 0; q < std::min<size_t>(3, parts.size()); ++q) {
-      d.push_back(' ');
-      d.append(Signed(parts[q].first));
-      d.push_back(' ');
-      d.append(LensParamName(parts[q].second));
-    }
-    res.weak_directions.push_back(d);
-  }
-  res.value = FromX(x);
-  res.images_used = static_cast<int>(obs.size());
-  res.used_index = index;
-  // Residuals and predictions per image (one more noiseless fit each).
+  res.weak_directions = WeakDirections(sv, svd.matrixV(), free_index);
+}
+
+// Residuals and predictions per image (one more noiseless fit each).
+void FillResiduals(const LensSurveyOptics& o, const std::vector<Observation>& obs, int threads,
+                   LensCalibrationResult* res_out) {
+  LensCalibrationResult& res = *res_out;
   res.residual.resize(obs.size());
   res.predicted.resize(obs.size());
   ParallelFor(static_cast<int64_t>(obs.size()), threads, [&](int64_t begin, int64_t end) {
@@ -612,6 +606,52 @@ LensCalibrationResult FitLensModel(const LensSurveyOptics& o, std::vector<Survey
       for (int q = 0; q < 5; ++q) res.residual[k][q] = d(q), res.predicted[k][q] = pr.value(q);
     }
   });
+}
+
+}  // namespace
+
+LensCalibrationResult FitLensModel(const LensSurveyOptics& o, std::vector<SurveyRecord>* records,
+                                   const LensCalibrationOptions& options) {
+  LensCalibrationResult res;
+  std::vector<Observation> obs;
+  std::vector<int> index;
+  for (size_t i = 0; i < records->size(); ++i) {
+    const SurveyRecord& r = (*records)[i];
+    if (r.status != SurveyStatus::kOk || !r.angles) continue;
+    obs.push_back({*r.angles, r.window, r.fit, Eigen::Matrix<double, 5, 5>::Identity()});
+    index.push_back(static_cast<int>(i));
+  }
+  const int free_count = static_cast<int>(std::count(options.fixed.begin(), options.fixed.end(), false));
+  CheckImageCount(obs.size(), free_count);
+  double x[kLensParamCount];
+  for (int i = 0; i < kLensParamCount; ++i) x[i] = options.initial[i] / kScale[i];
+  const int threads = ResolveThreadCount(options.threads);
+  for (auto& ob : obs) ob.whiten = Whitening(o, options.initial, ob);
+
+  // Stage 1: geometry from the chief ray, then the mismatched angle records out.
+  const auto t0 = std::chrono::steady_clock::now();
+  FitGeometry(o, obs, options, threads, x);
+  DropMismatched(o, options, x, free_count, records, &obs, &index, &res);
+  const auto t1 = std::chrono::steady_clock::now();
+  res.stage1_s = std::chrono::duration<double>(t1 - t0).count();
+
+  // Stage 2: all 13 against (μx, μy, σx, σy, ρ).
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (const auto& ob : obs) problem.AddResidualBlock(new ImageCost(&o, &ob), nullptr, x);
+  std::vector<int> fixed, free_index;
+  for (int i = 0; i < kLensParamCount; ++i) {
+    if (options.fixed[i]) fixed.push_back(i); else free_index.push_back(i);
+  }
+  FixParams(&problem, x, fixed);
+  if (options.shape_stage) SolveShape(&problem, options, threads, &res);
+  // Covariance and identifiability from the Jacobian at the optimum.
+  FillCovariance(&problem, free_index, threads, &res);
+  res.value = FromX(x);
+  res.images_used = static_cast<int>(obs.size());
+  res.used_index = index;
+  FillResiduals(o, obs, threads, &res);
   res.stage2_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   return res;
 }

@@ -155,6 +155,255 @@ SampleSets MakeSampleSets(int n, uint64_t key, float aperture_r) {
   return s;
 }
 
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// The camera, projector and screen constants RenderElectrons shares between
+// its culling pass and its pixels (floats where the rays are traced in float).
+struct RenderSetup {
+  const optics::Camera* cam = nullptr;
+  const optics::Distortion* projector_distortion = nullptr;
+  RTCScene scene = nullptr;
+  int width = 0, height = 0;
+  double pitch = 0, v_m = 0, aperture_r = 0, s_f = 0;
+  Eigen::Vector2d pp_px;
+  bool sensor_distorted = false, projector_distorted = false;
+  float open_half = 0;
+  bool screen_door = false;
+  float f_proj_px = 0, cx_proj = 0, cy_proj = 0;
+  int proj_w = 0, proj_h = 0;
+  double scale = 0;
+  float v2 = 0, focus_scale = 0, pitch_f = 0;
+  float r00 = 0, r01 = 0, r02 = 0, r10 = 0, r11 = 0, r12 = 0, r20 = 0, r21 = 0, r22 = 0;
+  float s_px = 0, s_py = 0, s_pz = 0, s_f_f = 0;
+};
+
+RenderSetup MakeRenderSetup(const LabRig& rig, const LabRenderRequest& req) {
+  const LabRigParams& rp = rig.params();
+  const ProjectorParams& pp = rp.projector;
+  const optics::Camera& cam = rig.camera();
+  RenderSetup g;
+  g.cam = &cam;
+  g.projector_distortion = &rig.projector_distortion();
+  g.scene = static_cast<RTCScene>(rig.embree_scene());
+  g.width = cam.params().width_px, g.height = cam.params().height_px;
+  g.pitch = cam.params().pitch_m;
+  g.v_m = cam.params().focal_length_m;  // principal distance
+  g.aperture_r = 0.5 * cam.params().aperture_diameter_m;
+  g.s_f = rig.focus_distance_m();
+  g.pp_px = cam.principal_point_px();
+  g.sensor_distorted = !cam.distortion().is_identity();
+  g.projector_distorted = !rig.projector_distortion().is_identity();
+  const Eigen::Matrix3f r_ps = rig.R_projector_from_sensor().cast<float>();
+  const Eigen::Vector3f s_p = rp.sensor.position_m.cast<float>();
+  g.open_half = static_cast<float>(0.5 * std::sqrt(pp.fill_factor));
+  g.screen_door = pp.fill_factor < 1.0;
+  g.f_proj_px = static_cast<float>(rig.projector_focal_px());
+  g.cx_proj = static_cast<float>(0.5 * pp.width_px), g.cy_proj = static_cast<float>(0.5 * pp.height_px);
+  g.proj_w = pp.width_px, g.proj_h = pp.height_px;
+  // e = t τ a_S |J| e_per_J W(h) Σ L w / Σ w, W(h) = ∫ cos⁴θ / v² dA.
+  g.scale = req.exposure_s * cam.params().optics_transmission * g.pitch * g.pitch;
+  g.v2 = static_cast<float>(g.v_m * g.v_m);
+  g.focus_scale = static_cast<float>(g.s_f / g.v_m);
+  g.pitch_f = static_cast<float>(g.pitch);
+  g.r00 = r_ps(0, 0), g.r01 = r_ps(0, 1), g.r02 = r_ps(0, 2), g.r10 = r_ps(1, 0), g.r11 = r_ps(1, 1),
+  g.r12 = r_ps(1, 2), g.r20 = r_ps(2, 0), g.r21 = r_ps(2, 1), g.r22 = r_ps(2, 2);
+  g.s_px = s_p.x(), g.s_py = s_p.y(), g.s_pz = s_p.z(), g.s_f_f = static_cast<float>(g.s_f);
+  return g;
+}
+
+// The pixels to render: those inside req.windows (all when there are none),
+// less, when culling, those whose chief ray (lens centre) meets the screen
+// more than `margin` projector pixels outside the projected image: margin =
+// 3 × (defocus blur radius a |z − s_f| / s_f + 1.5 × the pixel's footprint
+// p z / v) in projector pixels at the hit, + 2. The factor 3 covers oblique
+// screens.
+std::vector<uint8_t> LitPixels(const RenderSetup& g, const LabRenderRequest& req) {
+  const int width = g.width, height = g.height;
+  std::vector<uint8_t> lit(static_cast<size_t>(width) * height, req.windows.empty() ? 1 : 0);
+  for (const auto& w : req.windows) {
+    for (int y = std::max(0, w[1]); y < std::min(height, w[3]); ++y) {
+      for (int x = std::max(0, w[0]); x < std::min(width, w[2]); ++x) lit[static_cast<size_t>(y) * width + x] = 1;
+    }
+  }
+  if (!req.cull_dark_pixels || !req.windows.empty()) return lit;
+  ParallelFor(height, ResolveThreadCount(req.threads), [&](int64_t row_begin, int64_t row_end) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (int64_t y = row_begin; y < row_end; ++y) {
+      for (int x = 0; x < width; ++x) {
+        Eigen::Vector2d centre(x + 0.5, static_cast<double>(y) + 0.5);
+        if (g.sensor_distorted) centre = g.cam->distortion().IdealFromDistorted(centre);
+        const float xi = static_cast<float>((centre.x() - g.pp_px.x()) * g.pitch);
+        const float yi = static_cast<float>((centre.y() - g.pp_px.y()) * g.pitch);
+        const float dsx = xi * g.focus_scale, dsy = yi * g.focus_scale;
+        RTCRayHit rh;
+        rh.ray.org_x = g.s_px, rh.ray.org_y = g.s_py, rh.ray.org_z = g.s_pz;
+        rh.ray.dir_x = g.r00 * dsx + g.r01 * dsy + g.r02 * g.s_f_f;
+        rh.ray.dir_y = g.r10 * dsx + g.r11 * dsy + g.r12 * g.s_f_f;
+        rh.ray.dir_z = g.r20 * dsx + g.r21 * dsy + g.r22 * g.s_f_f;
+        rh.ray.tnear = 0.0f, rh.ray.tfar = kInfinity, rh.ray.time = 0.0f, rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.id = 0, rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(g.scene, &ctx, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // not culled: render it
+        const float t = rh.ray.tfar;
+        const float hz = rh.ray.org_z + t * rh.ray.dir_z;
+        if (!(hz > 0.0f)) continue;
+        const float lx = g.cx_proj + g.f_proj_px * (rh.ray.org_x + t * rh.ray.dir_x) / hz;
+        const float ly = g.cy_proj + g.f_proj_px * (rh.ray.org_y + t * rh.ray.dir_y) / hz;
+        const double z_sensor = static_cast<double>(t) * g.s_f;  // the direction's sensor-z is s_f
+        const double blur_m = g.aperture_r * std::fabs(z_sensor - g.s_f) / g.s_f + 1.5 * g.pitch * z_sensor / g.v_m;
+        const double margin = 3.0 * blur_m * g.f_proj_px / hz + 2.0;
+        const bool outside = lx < -margin || ly < -margin || lx > g.proj_w + margin || ly > g.proj_h + margin;
+        if (outside && !g.projector_distorted) lit[static_cast<size_t>(y) * width + x] = 0;
+      }
+    }
+  });
+  return lit;
+}
+
+// A pixel's centre in the ideal image (pixels) and the ideal-from-distorted
+// Jacobian across it (metres per pixel; jacobian: its determinant, pixels²).
+struct PixelFootprint {
+  Eigen::Vector2d centre;
+  float jxx, jxy, jyx, jyy;
+  double jacobian = 1.0;
+};
+
+// Within one pixel the distortion is linear to ≈ 1e-5 px.
+PixelFootprint FootprintOf(const RenderSetup& g, int x, int64_t y) {
+  PixelFootprint f{Eigen::Vector2d(x + 0.5, static_cast<double>(y) + 0.5), g.pitch_f, 0.0f, 0.0f, g.pitch_f};
+  if (g.sensor_distorted) {
+    const auto& d = g.cam->distortion();
+    const Eigen::Vector2d& centre = f.centre;
+    const Eigen::Vector2d gx = d.IdealFromDistorted(centre + Eigen::Vector2d(0.5, 0)) - d.IdealFromDistorted(centre - Eigen::Vector2d(0.5, 0));
+    const Eigen::Vector2d gy = d.IdealFromDistorted(centre + Eigen::Vector2d(0, 0.5)) - d.IdealFromDistorted(centre - Eigen::Vector2d(0, 0.5));
+    f.jacobian = std::fabs(gx.x() * gy.y() - gx.y() * gy.x());
+    f.centre = d.IdealFromDistorted(f.centre);
+    f.jxx = static_cast<float>(gx.x() * g.pitch);
+    f.jyx = static_cast<float>(gx.y() * g.pitch);
+    f.jxy = static_cast<float>(gy.x() * g.pitch);
+    f.jyy = static_cast<float>(gy.y() * g.pitch);
+  }
+  return f;
+}
+
+// A 16-ray packet and its per-lane weights, reused across one thread's pixels.
+struct RayPacket {
+  RTCIntersectContext context;
+  alignas(64) RTCRayHit16 rays;
+  alignas(64) int valid[16];
+  float weight[16];
+};
+
+void InitPacket(RayPacket* p) {
+  rtcInitIntersectContext(&p->context);
+  p->context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (int l = 0; l < 16; ++l) {  // fields no intersection changes
+    p->rays.ray.tnear[l] = 0.0f;
+    p->rays.ray.time[l] = 0.0f;
+    p->rays.ray.mask[l] = 0xFFFFFFFFu;
+    p->rays.ray.id[l] = static_cast<unsigned>(l);
+    p->rays.ray.flags[l] = 0;
+  }
+}
+
+// The packet's rays for samples sps[0, lanes) of a pixel whose centre is
+// (xc, yc) in the ideal image plane (metres from the principal point), and
+// their weights cos⁴θ / v² (0 for unused lanes).
+void FillPacket(const RenderSetup& g, const PixelFootprint& f, float xc, float yc, const SamplePoint* sps, int lanes,
+                RayPacket* p) {
+  RTCRayHit16& rays = p->rays;
+  for (int l = 0; l < 16; ++l) {  // branch-free, so it vectorises
+    const SamplePoint& sp = sps[l < lanes ? l : 0];
+    // Point on the pixel, in the ideal image plane (metres from the principal point).
+    const float ox = sp.pixel_x - 0.5f, oy = sp.pixel_y - 0.5f;
+    const float xi = xc + f.jxx * ox + f.jxy * oy, yi = yc + f.jyx * ox + f.jyy * oy;
+    const float qx = sp.aperture_x, qy = sp.aperture_y;
+    // Thin lens: from q towards the focus-plane point conjugate to p.
+    const float dsx = xi * g.focus_scale - qx, dsy = yi * g.focus_scale - qy;
+    rays.ray.org_x[l] = g.s_px + g.r00 * qx + g.r01 * qy;
+    rays.ray.org_y[l] = g.s_py + g.r10 * qx + g.r11 * qy;
+    rays.ray.org_z[l] = g.s_pz + g.r20 * qx + g.r21 * qy;
+    rays.ray.dir_x[l] = g.r00 * dsx + g.r01 * dsy + g.r02 * g.s_f_f;
+    rays.ray.dir_y[l] = g.r10 * dsx + g.r11 * dsy + g.r12 * g.s_f_f;
+    rays.ray.dir_z[l] = g.r20 * dsx + g.r21 * dsy + g.r22 * g.s_f_f;
+    const float ex = xi + qx, ey = yi + qy;  // real image point (−xi, −yi, −v) to q
+    const float dist2 = ex * ex + ey * ey + g.v2;
+    p->weight[l] = l < lanes ? g.v2 / (dist2 * dist2) : 0.0f;
+    rays.ray.tfar[l] = kInfinity;
+    rays.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+    p->valid[l] = l < lanes ? -1 : 0;
+  }
+}
+
+// Σ L w over the packet's first `lanes` traced rays: the screen radiance
+// each hit sees through its LCD pixel (0 off the image, through the screen
+// door or on the screen's back).
+float PacketRadiance(const RenderSetup& g, const std::vector<float>& factors, const RayPacket& p, int lanes) {
+  const RTCRayHit16& rays = p.rays;
+  float packet_lw = 0.0f;
+  for (int l = 0; l < lanes; ++l) {
+    if (rays.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+    const float t = rays.ray.tfar[l];
+    const float hx = rays.ray.org_x[l] + t * rays.ray.dir_x[l];
+    const float hy = rays.ray.org_y[l] + t * rays.ray.dir_y[l];
+    const float hz = rays.ray.org_z[l] + t * rays.ray.dir_z[l];
+    if (!(hz > 0.0f)) continue;
+    const float ngx = rays.hit.Ng_x[l], ngy = rays.hit.Ng_y[l], ngz = rays.hit.Ng_z[l];
+    const float n_dot_x = ngx * hx + ngy * hy + ngz * hz;
+    const float n_dot_d = ngx * rays.ray.dir_x[l] + ngy * rays.ray.dir_y[l] + ngz * rays.ray.dir_z[l];
+    if ((n_dot_x > 0.0f) != (n_dot_d > 0.0f)) continue;  // the sensor sees the unlit back
+    const float inv_z = 1.0f / hz;
+    float lx = g.cx_proj + g.f_proj_px * hx * inv_z, ly = g.cy_proj + g.f_proj_px * hy * inv_z;
+    if (g.projector_distorted) {
+      const Eigen::Vector2d lcd = g.projector_distortion->DistortedFromIdeal({lx, ly});
+      lx = static_cast<float>(lcd.x());
+      ly = static_cast<float>(lcd.y());
+    }
+    if (!(lx >= 0.0f && ly >= 0.0f)) continue;
+    const int ix = static_cast<int>(lx), iy = static_cast<int>(ly);
+    if (ix >= g.proj_w || iy >= g.proj_h) continue;
+    if (g.screen_door && (std::fabs(lx - static_cast<float>(ix) - 0.5f) >= g.open_half ||
+                          std::fabs(ly - static_cast<float>(iy) - 0.5f) >= g.open_half)) {
+      continue;
+    }
+    const float ng_norm = std::sqrt(ngx * ngx + ngy * ngy + ngz * ngz);
+    const float radiance = factors[static_cast<size_t>(iy) * g.proj_w + ix] * std::fabs(n_dot_x) *
+                           (inv_z * inv_z * inv_z) / ng_norm;
+    packet_lw += radiance * p.weight[l];
+  }
+  return packet_lw;
+}
+
+// Expected light electrons of pixel (x, y) from its n samples `set`, for a
+// pixel of e_per_j electrons per joule.
+float PixelElectrons(const RenderSetup& g, const std::vector<float>& factors, const SamplePoint* set, int n, int x,
+                     int64_t y, double e_per_j, RayPacket* packet) {
+  // The pixel's corner in the ideal image (metres from the principal
+  // point) and the ideal-from-distorted Jacobian across the pixel.
+  const PixelFootprint f = FootprintOf(g, x, y);
+  // Ideal image position of the pixel's centre, metres from the principal point.
+  const float xc = static_cast<float>((f.centre.x() - g.pp_px.x()) * g.pitch);
+  const float yc = static_cast<float>((f.centre.y() - g.pp_px.y()) * g.pitch);
+  double sum = 0.0, weight_sum = 0.0;
+  for (int base = 0; base < n; base += 16) {
+    const int lanes = std::min(16, n - base);
+    FillPacket(g, f, xc, yc, set + base, lanes, packet);
+    rtcIntersect16(packet->valid, g.scene, &packet->context, &packet->rays);
+    float packet_w = 0.0f;
+    for (int l = 0; l < 16; ++l) packet_w += packet->weight[l];
+    const float packet_lw = PacketRadiance(g, factors, *packet, lanes);
+    sum += static_cast<double>(packet_lw);
+    weight_sum += static_cast<double>(packet_w);
+  }
+  // Ratio estimator: the aperture integral of cos⁴θ / v² is known in
+  // closed form, so only the radiance is averaged (with the same weights).
+  const double solid = DiscIrradianceFactor(g.aperture_r, g.v_m, (f.centre - g.pp_px).norm() * g.pitch);
+  return static_cast<float>(sum / weight_sum * solid * g.scale * f.jacobian * e_per_j);
+}
+
 }  // namespace
 
 LabRenderer::LabRenderer(const LabRig& rig, const detector::DetectorParams& detector)
@@ -182,8 +431,7 @@ double LabRenderer::AnalyticScreenRadiance(const Eigen::Vector3d& x, const Eigen
 }
 
 Image<float> LabRenderer::RenderElectrons(const Image<float>& values, const LabRenderRequest& req) const {
-  const LabRigParams& rp = rig_.params();
-  const ProjectorParams& pp = rp.projector;
+  const ProjectorParams& pp = rig_.params().projector;
   if (values.width != pp.width_px || values.height != pp.height_px) {
     throw InputError("projector image", "size", "does not match the projector",
                      std::to_string(values.width) + " x " + std::to_string(values.height),
@@ -202,189 +450,24 @@ Image<float> LabRenderer::RenderElectrons(const Image<float>& values, const LabR
   }
   const int n = req.samples_per_pixel;
   const std::vector<float> factors = RadianceFactors(rig_, values, req.include_black_level);
-
-  const optics::Camera& cam = rig_.camera();
-  const int width = cam.params().width_px, height = cam.params().height_px;
-  const double pitch = cam.params().pitch_m;
-  const double v_m = cam.params().focal_length_m;  // principal distance
-  const double aperture_r = 0.5 * cam.params().aperture_diameter_m;
-  const double s_f = rig_.focus_distance_m();
-  const Eigen::Vector2d pp_px = cam.principal_point_px();
-  const bool sensor_distorted = !cam.distortion().is_identity();
-  const bool projector_distorted = !rig_.projector_distortion().is_identity();
-  const Eigen::Matrix3f r_ps = rig_.R_projector_from_sensor().cast<float>();
-  const Eigen::Vector3f s_p = rp.sensor.position_m.cast<float>();
-  const float open_half = static_cast<float>(0.5 * std::sqrt(pp.fill_factor));
-  const bool screen_door = pp.fill_factor < 1.0;
-  const float f_proj_px = static_cast<float>(rig_.projector_focal_px());
-  const float cx_proj = static_cast<float>(0.5 * pp.width_px), cy_proj = static_cast<float>(0.5 * pp.height_px);
-  const int proj_w = pp.width_px, proj_h = pp.height_px;
-  // e = t τ a_S |J| e_per_J W(h) Σ L w / Σ w, W(h) = ∫ cos⁴θ / v² dA.
-  const double scale = req.exposure_s * cam.params().optics_transmission * pitch * pitch;
-  const float v2 = static_cast<float>(v_m * v_m);
-  const float focus_scale = static_cast<float>(s_f / v_m);
-  const float pitch_f = static_cast<float>(pitch);
-  const float r00 = r_ps(0, 0), r01 = r_ps(0, 1), r02 = r_ps(0, 2), r10 = r_ps(1, 0), r11 = r_ps(1, 1),
-              r12 = r_ps(1, 2), r20 = r_ps(2, 0), r21 = r_ps(2, 1), r22 = r_ps(2, 2);
-  const float s_px = s_p.x(), s_py = s_p.y(), s_pz = s_p.z(), s_f_f = static_cast<float>(s_f);
-  constexpr float kInfinity = std::numeric_limits<float>::infinity();
-  RTCScene scene = static_cast<RTCScene>(rig_.embree_scene());
+  const RenderSetup g = MakeRenderSetup(rig_, req);
+  const int width = g.width, height = g.height;
   const uint64_t key = SplitMix64(SplitMix64(req.seed ^ 0x1AB5EED5ull) + req.frame);
-  const SampleSets sets = MakeSampleSets(n, key, static_cast<float>(aperture_r));
-
-  // Culling pre-pass: one chief ray (lens centre) per pixel. A pixel is
-  // dark when its chief ray meets the screen more than `margin` projector
-  // pixels outside the projected image: margin = 3 × (defocus blur radius
-  // a |z − s_f| / s_f + 1.5 × the pixel's footprint p z / v) in projector
-  // pixels at the hit, + 2. The factor 3 covers oblique screens.
-  std::vector<uint8_t> lit(static_cast<size_t>(width) * height, req.windows.empty() ? 1 : 0);
-  for (const auto& w : req.windows) {
-    for (int y = std::max(0, w[1]); y < std::min(height, w[3]); ++y) {
-      for (int x = std::max(0, w[0]); x < std::min(width, w[2]); ++x) lit[static_cast<size_t>(y) * width + x] = 1;
-    }
-  }
-  if (req.cull_dark_pixels && req.windows.empty()) {
-    ParallelFor(height, ResolveThreadCount(req.threads), [&](int64_t row_begin, int64_t row_end) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      for (int64_t y = row_begin; y < row_end; ++y) {
-        for (int x = 0; x < width; ++x) {
-          Eigen::Vector2d centre(x + 0.5, static_cast<double>(y) + 0.5);
-          if (sensor_distorted) centre = cam.distortion().IdealFromDistorted(centre);
-          const float xi = static_cast<float>((centre.x() - pp_px.x()) * pitch);
-          const float yi = static_cast<float>((centre.y() - pp_px.y()) * pitch);
-          const float dsx = xi * focus_scale, dsy = yi * focus_scale;
-          RTCRayHit rh;
-          rh.ray.org_x = s_px, rh.ray.org_y = s_py, rh.ray.org_z = s_pz;
-          rh.ray.dir_x = r00 * dsx + r01 * dsy + r02 * s_f_f;
-          rh.ray.dir_y = r10 * dsx + r11 * dsy + r12 * s_f_f;
-          rh.ray.dir_z = r20 * dsx + r21 * dsy + r22 * s_f_f;
-          rh.ray.tnear = 0.0f, rh.ray.tfar = kInfinity, rh.ray.time = 0.0f, rh.ray.mask = 0xFFFFFFFFu;
-          rh.ray.id = 0, rh.ray.flags = 0;
-          rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-          rtcIntersect1(scene, &ctx, &rh);
-          if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // not culled: render it
-          const float t = rh.ray.tfar;
-          const float hz = rh.ray.org_z + t * rh.ray.dir_z;
-          if (!(hz > 0.0f)) continue;
-          const float lx = cx_proj + f_proj_px * (rh.ray.org_x + t * rh.ray.dir_x) / hz;
-          const float ly = cy_proj + f_proj_px * (rh.ray.org_y + t * rh.ray.dir_y) / hz;
-          const double z_sensor = static_cast<double>(t) * s_f;  // the direction's sensor-z is s_f
-          const double blur_m = aperture_r * std::fabs(z_sensor - s_f) / s_f + 1.5 * pitch * z_sensor / v_m;
-          const double margin = 3.0 * blur_m * f_proj_px / hz + 2.0;
-          const bool outside = lx < -margin || ly < -margin || lx > proj_w + margin || ly > proj_h + margin;
-          if (outside && !projector_distorted) lit[static_cast<size_t>(y) * width + x] = 0;
-        }
-      }
-    });
-  }
+  const SampleSets sets = MakeSampleSets(n, key, static_cast<float>(g.aperture_r));
+  // Culling pre-pass: one chief ray (lens centre) per pixel (LitPixels).
+  const std::vector<uint8_t> lit = LitPixels(g, req);
 
   Image<float> out(width, height, 0.0f);
   ParallelFor(height, ResolveThreadCount(req.threads), [&](int64_t row_begin, int64_t row_end) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    alignas(64) RTCRayHit16 rays;
-    alignas(64) int valid[16];
-    float weight[16];
-    for (int l = 0; l < 16; ++l) {  // fields no intersection changes
-      rays.ray.tnear[l] = 0.0f;
-      rays.ray.time[l] = 0.0f;
-      rays.ray.mask[l] = 0xFFFFFFFFu;
-      rays.ray.id[l] = static_cast<unsigned>(l);
-      rays.ray.flags[l] = 0;
-    }
+    RayPacket packet;
+    InitPacket(&packet);
     for (int64_t y = row_begin; y < row_end; ++y) {
       for (int x = 0; x < width; ++x) {
         const uint64_t pixel = static_cast<uint64_t>(y) * width + x;
         if (!lit[pixel]) continue;  // exactly 0, as every sample would give
         const SamplePoint* set = sets.Pick(SplitMix64(key ^ pixel));
-        // The pixel's corner in the ideal image (metres from the principal
-        // point) and the ideal-from-distorted Jacobian across the pixel:
-        // within one pixel the distortion is linear to ≈ 1e-5 px.
-        Eigen::Vector2d centre(x + 0.5, static_cast<double>(y) + 0.5);
-        float jxx = pitch_f, jxy = 0.0f, jyx = 0.0f, jyy = pitch_f;
-        double jacobian = 1.0;
-        if (sensor_distorted) {
-          const auto& d = cam.distortion();
-          const Eigen::Vector2d gx = d.IdealFromDistorted(centre + Eigen::Vector2d(0.5, 0)) - d.IdealFromDistorted(centre - Eigen::Vector2d(0.5, 0));
-          const Eigen::Vector2d gy = d.IdealFromDistorted(centre + Eigen::Vector2d(0, 0.5)) - d.IdealFromDistorted(centre - Eigen::Vector2d(0, 0.5));
-          jacobian = std::fabs(gx.x() * gy.y() - gx.y() * gy.x());
-          centre = d.IdealFromDistorted(centre);
-          jxx = static_cast<float>(gx.x() * pitch);
-          jyx = static_cast<float>(gx.y() * pitch);
-          jxy = static_cast<float>(gy.x() * pitch);
-          jyy = static_cast<float>(gy.y() * pitch);
-        }
-        // Ideal image position of the pixel's centre, metres from the principal point.
-        const float xc = static_cast<float>((centre.x() - pp_px.x()) * pitch);
-        const float yc = static_cast<float>((centre.y() - pp_px.y()) * pitch);
-        double sum = 0.0, weight_sum = 0.0;
-        for (int base = 0; base < n; base += 16) {
-          const int lanes = std::min(16, n - base);
-          const SamplePoint* sps = set + base;
-          for (int l = 0; l < 16; ++l) {  // branch-free, so it vectorises
-            const SamplePoint& sp = sps[l < lanes ? l : 0];
-            // Point on the pixel, in the ideal image plane (metres from the principal point).
-            const float ox = sp.pixel_x - 0.5f, oy = sp.pixel_y - 0.5f;
-            const float xi = xc + jxx * ox + jxy * oy, yi = yc + jyx * ox + jyy * oy;
-            const float qx = sp.aperture_x, qy = sp.aperture_y;
-            // Thin lens: from q towards the focus-plane point conjugate to p.
-            const float dsx = xi * focus_scale - qx, dsy = yi * focus_scale - qy;
-            rays.ray.org_x[l] = s_px + r00 * qx + r01 * qy;
-            rays.ray.org_y[l] = s_py + r10 * qx + r11 * qy;
-            rays.ray.org_z[l] = s_pz + r20 * qx + r21 * qy;
-            rays.ray.dir_x[l] = r00 * dsx + r01 * dsy + r02 * s_f_f;
-            rays.ray.dir_y[l] = r10 * dsx + r11 * dsy + r12 * s_f_f;
-            rays.ray.dir_z[l] = r20 * dsx + r21 * dsy + r22 * s_f_f;
-            const float ex = xi + qx, ey = yi + qy;  // real image point (−xi, −yi, −v) to q
-            const float dist2 = ex * ex + ey * ey + v2;
-            weight[l] = l < lanes ? v2 / (dist2 * dist2) : 0.0f;
-            rays.ray.tfar[l] = kInfinity;
-            rays.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-            valid[l] = l < lanes ? -1 : 0;
-          }
-          rtcIntersect16(valid, scene, &context, &rays);
-          float packet_w = 0.0f, packet_lw = 0.0f;
-          for (int l = 0; l < 16; ++l) packet_w += weight[l];
-          for (int l = 0; l < lanes; ++l) {
-            if (rays.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
-            const float t = rays.ray.tfar[l];
-            const float hx = rays.ray.org_x[l] + t * rays.ray.dir_x[l];
-            const float hy = rays.ray.org_y[l] + t * rays.ray.dir_y[l];
-            const float hz = rays.ray.org_z[l] + t * rays.ray.dir_z[l];
-            if (!(hz > 0.0f)) continue;
-            const float ngx = rays.hit.Ng_x[l], ngy = rays.hit.Ng_y[l], ngz = rays.hit.Ng_z[l];
-            const float n_dot_x = ngx * hx + ngy * hy + ngz * hz;
-            const float n_dot_d = ngx * rays.ray.dir_x[l] + ngy * rays.ray.dir_y[l] + ngz * rays.ray.dir_z[l];
-            if ((n_dot_x > 0.0f) != (n_dot_d > 0.0f)) continue;  // the sensor sees the unlit back
-            const float inv_z = 1.0f / hz;
-            float lx = cx_proj + f_proj_px * hx * inv_z, ly = cy_proj + f_proj_px * hy * inv_z;
-            if (projector_distorted) {
-              const Eigen::Vector2d lcd = rig_.projector_distortion().DistortedFromIdeal({lx, ly});
-              lx = static_cast<float>(lcd.x());
-              ly = static_cast<float>(lcd.y());
-            }
-            if (!(lx >= 0.0f && ly >= 0.0f)) continue;
-            const int ix = static_cast<int>(lx), iy = static_cast<int>(ly);
-            if (ix >= proj_w || iy >= proj_h) continue;
-            if (screen_door && (std::fabs(lx - static_cast<float>(ix) - 0.5f) >= open_half ||
-                                std::fabs(ly - static_cast<float>(iy) - 0.5f) >= open_half)) {
-              continue;
-            }
-            const float ng_norm = std::sqrt(ngx * ngx + ngy * ngy + ngz * ngz);
-            const float radiance = factors[static_cast<size_t>(iy) * proj_w + ix] * std::fabs(n_dot_x) *
-                                   (inv_z * inv_z * inv_z) / ng_norm;
-            packet_lw += radiance * weight[l];
-          }
-          sum += static_cast<double>(packet_lw);
-          weight_sum += static_cast<double>(packet_w);
-        }
-        // Ratio estimator: the aperture integral of cos⁴θ / v² is known in
-        // closed form, so only the radiance is averaged (with the same weights).
-        const double solid = DiscIrradianceFactor(aperture_r, v_m, (centre - pp_px).norm() * pitch);
         const auto channel = static_cast<int>(detector::ChannelAt(detector_.bayer, x, static_cast<int>(y)));
-        out.data[pixel] = static_cast<float>(sum / weight_sum * solid * scale * jacobian * e_per_j_[channel]);
+        out.data[pixel] = PixelElectrons(g, factors, set, n, x, y, e_per_j_[channel], &packet);
       }
     }
   });
