@@ -333,7 +333,16 @@ int SeidelPsf::NodeIndex(int h_index, int theta_index) const {
   return h_index == 0 ? 0 : 1 + (h_index - 1) * options_.azimuth_nodes + theta_index;
 }
 
+// The table build, in four phases: inputs and geometry, wavelength nodes,
+// sampling (s, window, grid), the field nodes' ePSF tables.
 void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
+  CheckInputs(camera);
+  ChooseWavelengths(qe);
+  const int n = ChooseSampling();
+  BuildFieldNodes(n);
+}
+
+void SeidelPsf::CheckInputs(const Camera& camera) {
   const std::string& src = options_.source;
   f_number_ = camera.f_number();
   pitch_m_ = camera.params().pitch_m;
@@ -355,18 +364,19 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
   for (double x : {0.0, static_cast<double>(camera.params().width_px)}) {
     for (double y : {0.0, static_cast<double>(camera.params().height_px)}) corner_px_ = std::max(corner_px_, std::hypot(x - cx_px_, y - cy_px_));
   }
+}
 
-  // Wavelength nodes: K equal-electron bins of each channel's band for a
-  // solar-colour star; each bin's node is its electron-weighted mean λ.
+// Wavelength nodes: K equal-electron bins of each channel's band for a
+// solar-colour star; each bin's node is its electron-weighted mean λ.
+void SeidelPsf::ChooseWavelengths(const QuantumEfficiency& qe) {
   const int K = options_.wavelengths_per_channel;
   const Spectrum solar = StarPhotonIrradiance(0.0, kSolarBv);
   std::array<std::vector<std::pair<int, int>>, 3> bins;  // grid index ranges [begin, end)
-  double lambda_min_nm = 1e9, lambda_max_nm = 0;
   for (int ch = 0; ch < 3; ++ch) {
     std::vector<double> e(WavelengthGrid::kCount);
     double total = 0;
     for (int i = 0; i < WavelengthGrid::kCount; ++i) total += (e[i] = solar[i] * qe.channel[ch][i]);
-    if (!(total > 0)) throw InputError(src, "detector.qe", "a colour channel has no response", std::to_string(ch), "QE > 0 somewhere in 300–1100 nm");
+    if (!(total > 0)) throw InputError(options_.source, "detector.qe", "a colour channel has no response", std::to_string(ch), "QE > 0 somewhere in 300–1100 nm");
     int begin = 0;
     double cum = 0;
     info_.wavelength_nm[ch].clear();
@@ -381,8 +391,6 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
       bins[ch].push_back({begin, end});
       info_.wavelength_nm[ch].push_back(lambda_nm);
       info_.weight_solar[ch].push_back(sw / total);
-      lambda_min_nm = std::min(lambda_min_nm, lambda_nm);
-      lambda_max_nm = std::max(lambda_max_nm, lambda_nm);
       begin = end;
     }
     colour_weights_[ch].clear();
@@ -398,7 +406,48 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
       colour_weights_[ch].push_back(wk);
     }
   }
+}
 
+namespace {
+
+// Rejects aberrations whose ray error does not fit the largest grid, naming
+// the coefficient that dominates it with the range it alone could take:
+// |W| ≤ r_max pitch / (2 F# |∂(basis)/∂ρ|max).
+[[noreturn]] void ThrowTooLarge(const std::string& src, const SeidelCoefficients& w, double h, int s, int window_max,
+                                double blur_px, double pitch_m, double f_number) {
+  struct Part {
+    const char* key;
+    double value_m, slope;  // the basis' largest pupil slope
+  };
+  const std::array<Part, 5> parts = {{{"psf.w020_um", w.w020_m, 2.0},
+                                      {"psf.w040_um", w.w040_m, 4.0},
+                                      {"psf.w131_um", w.w131_m, 3.0 * h},
+                                      {"psf.w222_um", w.w222_m, 2.0 * h * h},
+                                      {"psf.w220_um", w.w220_m, 2.0 * h * h}}};
+  const auto worst = std::max_element(parts.begin(), parts.end(), [](const Part& x, const Part& y) {
+    return std::fabs(x.value_m) * x.slope < std::fabs(y.value_m) * y.slope;
+  });
+  const double max_blur_px = 0.5 * (kMaxGridN / s - 12) - 2 - (window_max - blur_px);
+  const double limit_um = std::floor(max_blur_px * pitch_m / (2.0 * f_number * worst->slope) * 1e6 * 100) / 100;
+  throw InputError(src, worst->key,
+                   "aberrations too large for the Fourier sampling (geometric blur radius " +
+                       Short(blur_px) + " px > " + Short(std::floor(max_blur_px)) + " px)",
+                   Short(worst->value_m * 1e6),
+                   "|value| <= " + Short(limit_um) + " with the other coefficients at zero, at this pitch and F-number");
+}
+
+}  // namespace
+
+// Sampling, window and grid; returns the FFT size M.
+int SeidelPsf::ChooseSampling() {
+  const int K = options_.wavelengths_per_channel;
+  double lambda_min_nm = 1e9, lambda_max_nm = 0;
+  for (int ch = 0; ch < 3; ++ch) {
+    for (double lambda_nm : info_.wavelength_nm[ch]) {
+      lambda_min_nm = std::min(lambda_min_nm, lambda_nm);
+      lambda_max_nm = std::max(lambda_max_nm, lambda_nm);
+    }
+  }
   // Sampling: dx = pitch / s with Q = λ_min F# / dx ≥ 2; s even so the
   // pixel-corner offset falls on a sample.
   int s = static_cast<int>(std::ceil(2.0 * pitch_m_ / (lambda_min_nm * 1e-9 * f_number_) - 1e-9));
@@ -413,7 +462,7 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
   // The halo is linear in λ, so the channel's electron-weighted mean λ holds.
   info_.h_max = 1.05;
   for (int iter = 0; iter < 2; ++iter) {
-    const double blur_px = 2.0 * f_number_ * MaxWavefrontSlopeM(w, info_.h_max) / pitch_m_;
+    const double blur_px = 2.0 * f_number_ * MaxWavefrontSlopeM(lens_.w, info_.h_max) / pitch_m_;
     info_.blur_radius_max_px = blur_px;
     for (int ch = 0; ch < 3; ++ch) {
       double mean_nm = 0;
@@ -429,45 +478,105 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
   // The grid holds the window on both sides plus a guard band; the halo beyond
   // half the grid folds back in (like GalSim's folding_threshold).
   const int n = GoodGridSize(s, 2 * (window_max + 2) + 12);
-  if (n > kMaxGridN) {
-    // Name the coefficient that dominates the ray error, with the range it
-    // alone could take: |W| ≤ r_max pitch / (2 F# |∂(basis)/∂ρ|max).
-    const double h = info_.h_max;
-    struct Part {
-      const char* key;
-      double value_m, slope;  // the basis' largest pupil slope
-    };
-    const std::array<Part, 5> parts = {{{"psf.w020_um", w.w020_m, 2.0},
-                                        {"psf.w040_um", w.w040_m, 4.0},
-                                        {"psf.w131_um", w.w131_m, 3.0 * h},
-                                        {"psf.w222_um", w.w222_m, 2.0 * h * h},
-                                        {"psf.w220_um", w.w220_m, 2.0 * h * h}}};
-    const auto worst = std::max_element(parts.begin(), parts.end(), [](const Part& x, const Part& y) {
-      return std::fabs(x.value_m) * x.slope < std::fabs(y.value_m) * y.slope;
-    });
-    const double max_blur_px = 0.5 * (kMaxGridN / s - 12) - 2 - (window_max - blur_px);
-    const double limit_um = std::floor(max_blur_px * pitch_m_ / (2.0 * f_number_ * worst->slope) * 1e6 * 100) / 100;
-    throw InputError(src, worst->key,
-                     "aberrations too large for the Fourier sampling (geometric blur radius " +
-                         Short(blur_px) + " px > " + Short(std::floor(max_blur_px)) + " px)",
-                     Short(worst->value_m * 1e6),
-                     "|value| <= " + Short(limit_um) + " with the other coefficients at zero, at this pitch and F-number");
-  }
+  if (n > kMaxGridN) ThrowTooLarge(options_.source, lens_.w, info_.h_max, s, window_max, blur_px, pitch_m_, f_number_);
   info_.grid_n = n;
   info_.pupil_samples_min = n * dx_m / (lambda_max_nm * 1e-9 * f_number_);
   info_.pupil_samples_max = n * dx_m / (lambda_min_nm * 1e-9 * f_number_);
   for (int ch = 0; ch < 3; ++ch) crop_half_[ch] = info_.window_half_px[ch] + 1;
   info_.enclosed_min.fill(1.0);
+  return n;
+}
 
-  // Field nodes.
+namespace {
+
+// What one field node's ePSF computation reads.
+struct NodeInputs {
+  const SeidelLens* lens;
+  const SeidelTableInfo* info;
+  const std::array<std::vector<std::vector<double>>, 3>* colour_weights;  // [c][colour][k]
+  const std::array<std::vector<PupilMask>, 3>* masks;  // per channel and λ without vignetting
+  std::array<int, 3> crop_half;
+  double f_number, dx_m;
+  int n, s, n_colour;
+};
+
+// Light inside the window for a star on a pixel corner: the pixels centred
+// at ±(i + 0.5) px cover exactly [−W, W]², the least any star position's
+// window covers.
+double CornerWindowCapture(const float* img, int n, int s, int r) {
+  const int c0 = n / 2 + s / 2;
+  double sum = 0;
+  for (int j = -r; j < r; ++j) {
+    for (int i = -r; i < r; ++i) sum += img[static_cast<size_t>(c0 + j * s) * n + (c0 + i * s)];
+  }
+  return sum;
+}
+
+// Polyphase layout: for each sub-pixel phase (pu, pv) the ePSF at
+// whole-pixel steps, so a stamp reads contiguous rows.
+void LayoutPolyphase(const float* img, int n, int s, int P, std::vector<float>& table) {
+  const int np = 2 * P + 1;
+  table.resize(static_cast<size_t>(s) * s * np * np);
+  for (int pv = 0; pv < s; ++pv) {
+    for (int pu = 0; pu < s; ++pu) {
+      float* dst = table.data() + static_cast<size_t>(pv * s + pu) * np * np;
+      for (int V = 0; V < np; ++V) {
+        const size_t row = static_cast<size_t>(n / 2 + (V - P) * s + pv) * n;
+        for (int U = 0; U < np; ++U) dst[V * np + U] = img[row + n / 2 + (U - P) * s + pu];
+      }
+    }
+  }
+}
+
+// One field point (h, θ): per channel the colour-weighted polychromatic PSF,
+// its ePSF, the window capture and the polyphase tables.
+void ComputeNode(const NodeInputs& in, double h, double theta, FftWorkspace& ws, std::vector<float>& poly,
+                 std::array<std::vector<std::vector<float>>, 3>& epsf, std::array<std::vector<double>, 3>& captured) {
+  const int K = static_cast<int>(in.info->wavelength_nm[0].size()), n = in.n, n_colour = in.n_colour;
+  const SeidelLens& lens = *in.lens;
+  for (int ch = 0; ch < 3; ++ch) {
+    std::fill(poly.begin(), poly.end(), 0.0);
+    for (int k = 0; k < K; ++k) {
+      const double lambda_m = in.info->wavelength_nm[ch][k] * 1e-9;
+      // Without vignetting the aperture is the same at every field point.
+      const PupilMask local = lens.vignetting > 0 ? MakePupilMask(lens, h, std::cos(theta), std::sin(theta), lambda_m,
+                                                                  in.f_number, in.dx_m, n)
+                                                  : PupilMask{};
+      const PupilMask& mask = lens.vignetting > 0 ? local : (*in.masks)[ch][k];
+      FillPupil(mask, lens.w, h, std::cos(theta), std::sin(theta), lambda_m, false, ws);
+      ws.Transform(mask.row_begin, mask.row_end);
+      std::array<double, kMaxColours> weight{};
+      std::array<float*, kMaxColours> out{};
+      for (int b = 0; b < n_colour; ++b) {
+        weight[b] = (*in.colour_weights)[ch][b][k] / mask.norm;
+        out[b] = poly.data() + static_cast<size_t>(b) * n * n;
+      }
+      AccumulateIntensity(ws, weight, n_colour, out);
+    }
+    epsf[ch].resize(n_colour);
+    captured[ch].assign(n_colour, 0.0);
+    for (int b = 0; b < n_colour; ++b) {
+      float* img = poly.data() + static_cast<size_t>(b) * n * n;
+      ConvolvePixelBox(in.s, ws, img);
+      captured[ch][b] = CornerWindowCapture(img, n, in.s, in.info->window_half_px[ch]);
+      LayoutPolyphase(img, n, in.s, in.crop_half[ch], epsf[ch][b]);
+    }
+  }
+}
+
+}  // namespace
+
+// Field nodes: H = 0 (one node) and NT azimuths at each further H, in parallel.
+void SeidelPsf::BuildFieldNodes(int n) {
+  const int K = options_.wavelengths_per_channel, s = info_.samples_per_pixel;
+  const double dx_m = pitch_m_ / s;
   const int NH = options_.field_nodes, NT = options_.azimuth_nodes;
   h_step_ = info_.h_max / (NH - 1);
   theta_step_ = (M_PI / 4) / (NT - 1);
   const int node_count = 1 + (NH - 1) * NT;
   nodes_.assign(node_count, Node{});
   const int n_colour = static_cast<int>(options_.colour_bv.size());
-  // Per node, channel, colour: captured fraction of a square of half-width r
-  // px centred on a pixel corner, r = 1..window_est.
+  // Per node, channel, colour: captured fraction of the window.
   std::vector<std::array<std::vector<double>, 3>> captured(node_count);
   std::array<std::vector<PupilMask>, 3> masks;
   if (lens_.vignetting == 0) {
@@ -475,6 +584,7 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
       for (int k = 0; k < K; ++k) masks[ch].push_back(MakePupilMask(lens_, 0, 1, 0, info_.wavelength_nm[ch][k] * 1e-9, f_number_, dx_m, n));
     }
   }
+  const NodeInputs in{&lens_, &info_, &colour_weights_, &masks, crop_half_, f_number_, dx_m, n, s, n_colour};
   // One workspace per worker, reused across chunks (allocation faults pages in).
   std::mutex pool_mutex;
   std::vector<std::unique_ptr<FftWorkspace>> pool;
@@ -485,62 +595,11 @@ void SeidelPsf::Build(const Camera& camera, const QuantumEfficiency& qe) {
       if (!pool.empty()) owned = std::move(pool.back()), pool.pop_back();
     }
     if (!owned) owned = std::make_unique<FftWorkspace>(n);
-    FftWorkspace& ws = *owned;
     std::vector<float> poly(static_cast<size_t>(n_colour) * n * n);
     for (int64_t node = begin; node < end; ++node) {
       const int hi = node == 0 ? 0 : 1 + static_cast<int>((node - 1) / NT);
       const int ti = node == 0 ? 0 : static_cast<int>((node - 1) % NT);
-      const double h = hi * h_step_, theta = ti * theta_step_;
-      for (int ch = 0; ch < 3; ++ch) {
-        std::fill(poly.begin(), poly.end(), 0.0);
-        for (int k = 0; k < K; ++k) {
-          const double lambda_m = info_.wavelength_nm[ch][k] * 1e-9;
-          // Without vignetting the aperture is the same at every field point.
-          const PupilMask local = lens_.vignetting > 0 ? MakePupilMask(lens_, h, std::cos(theta), std::sin(theta), lambda_m,
-                                                                       f_number_, dx_m, n)
-                                                       : PupilMask{};
-          const PupilMask& mask = lens_.vignetting > 0 ? local : masks[ch][k];
-          FillPupil(mask, lens_.w, h, std::cos(theta), std::sin(theta), lambda_m, false, ws);
-          ws.Transform(mask.row_begin, mask.row_end);
-          std::array<double, kMaxColours> weight{};
-          std::array<float*, kMaxColours> out{};
-          for (int b = 0; b < n_colour; ++b) {
-            weight[b] = colour_weights_[ch][b][k] / mask.norm;
-            out[b] = poly.data() + static_cast<size_t>(b) * n * n;
-          }
-          AccumulateIntensity(ws, weight, n_colour, out);
-        }
-        auto& node_epsf = nodes_[node].epsf[ch];
-        node_epsf.resize(n_colour);
-        captured[node][ch].assign(n_colour, 0.0);
-        for (int b = 0; b < n_colour; ++b) {
-          float* img = poly.data() + static_cast<size_t>(b) * n * n;
-          ConvolvePixelBox(s, ws, img);
-          // Light inside the window for a star on a pixel corner: the pixels
-          // centred at ±(i + 0.5) px cover exactly [−W, W]², the least any
-          // star position's window covers.
-          const int r = info_.window_half_px[ch], c0 = n / 2 + s / 2;
-          double sum = 0;
-          for (int j = -r; j < r; ++j) {
-            for (int i = -r; i < r; ++i) sum += img[static_cast<size_t>(c0 + j * s) * n + (c0 + i * s)];
-          }
-          captured[node][ch][b] = sum;
-          // Polyphase layout: for each sub-pixel phase (pu, pv) the ePSF at
-          // whole-pixel steps, so a stamp reads contiguous rows.
-          std::vector<float>& table = node_epsf[b];
-          const int P = crop_half_[ch], np = 2 * P + 1;
-          table.resize(static_cast<size_t>(s) * s * np * np);
-          for (int pv = 0; pv < s; ++pv) {
-            for (int pu = 0; pu < s; ++pu) {
-              float* dst = table.data() + static_cast<size_t>(pv * s + pu) * np * np;
-              for (int V = 0; V < np; ++V) {
-                const size_t row = static_cast<size_t>(n / 2 + (V - P) * s + pv) * n;
-                for (int U = 0; U < np; ++U) dst[V * np + U] = img[row + n / 2 + (U - P) * s + pu];
-              }
-            }
-          }
-        }
-      }
+      ComputeNode(in, hi * h_step_, ti * theta_step_, *owned, poly, nodes_[node].epsf, captured[node]);
     }
     std::lock_guard<std::mutex> lock(pool_mutex);
     pool.push_back(std::move(owned));

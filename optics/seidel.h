@@ -169,6 +169,10 @@ class SeidelPsf final : public Psf {
   };
   int NodeIndex(int h_index, int theta_index) const;
   void Build(const Camera& camera, const QuantumEfficiency& qe);
+  void CheckInputs(const Camera& camera);
+  void ChooseWavelengths(const QuantumEfficiency& qe);
+  int ChooseSampling();
+  void BuildFieldNodes(int n);
 
   SeidelLens lens_;
   SeidelPsfOptions options_;
