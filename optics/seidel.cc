@@ -19,6 +19,8 @@ constexpr double kSolarBv = 0.65;
 // Largest FFT the table build accepts; beyond it the aberrations are rejected.
 constexpr int kMaxGridN = 2048;
 constexpr size_t kMaxColours = 8;
+// Floats after each table: the stamp loop reads whole blocks of 16 past a row's end.
+constexpr size_t kTablePad = 16;
 
 // FFTW's planner is not thread safe; execution with new arrays is.
 std::mutex& PlannerMutex() {
@@ -126,13 +128,11 @@ PupilMask MakePupilMask(const SeidelLens& lens, double h, double cos_t, double s
   const int reach = static_cast<int>(std::ceil(radius)) + 1;
   const double hw = 0.5 / radius;
   PupilMask m;
-  double norm = 0.0;
   for (int j = centre - reach; j <= centre + reach; ++j) {
     const double py = (j - centre) / radius;
     for (int i = centre - reach; i <= centre + reach; ++i) {
       const double px = (i - centre) / radius;
       const PupilSample cov = PupilCoverage(lens.obscuration, px, py, hw, vx, vy);
-      norm += cov.disc * cov.disc;
       if (cov.clear == 0.0) continue;
       m.index.push_back(j * n + i);
       // (−1)^(i+j) moves the chief ray from sample 0 to the grid centre (n/2, n/2).
@@ -141,7 +141,11 @@ PupilMask MakePupilMask(const SeidelLens& lens, double h, double cos_t, double s
       m.py.push_back(static_cast<float>(py));
     }
   }
-  m.norm = norm * n * n;
+  // The continuous disc's area (π radius² samples), not Parseval's Σ|P|²: the
+  // grey rim samples hold less |P|² than area, the deficit being the halo
+  // their sub-sample averaging tapers away (EdgeTaperCorrection); normalising
+  // by Σ|P|² would lift the core by it instead (+0.4% at the default lens).
+  m.norm = M_PI * radius * radius * n * n;
   m.row_begin = m.index.empty() ? 0 : m.index.front() / n;
   m.row_end = m.index.empty() ? 1 : m.index.back() / n + 1;
   return m;
@@ -190,7 +194,11 @@ void AccumulateIntensity(const FftWorkspace& ws, const std::array<double, N>& we
 // The PSF convolved with the pixel box (the ePSF), in place: exact for the
 // sampled, band-limited PSF, by multiplying its spectrum by the box's
 // transfer function sinc(π f_x p) sinc(π f_y p), with p = s samples.
-void ConvolvePixelBox(int samples_per_pixel, FftWorkspace& ws, float* image) {
+// With `spline`, the result is instead the ePSF's cubic B-spline coefficients
+// (the periodic prefilter 1 / (2/3 + cos(ω)/3) per axis, Unser 1999), which a
+// 4 × 4 B-spline kernel then interpolates at any phase far more exactly than
+// Catmull–Rom on the samples (1.5% vs 12% at 1.5 cycles/px for s = 6).
+void ConvolvePixelBox(int samples_per_pixel, FftWorkspace& ws, float* image, bool spline) {
   const int n = ws.n;
   std::copy_n(image, static_cast<size_t>(n) * n, ws.real);
   fftwf_execute_dft_r2c(ws.r2c, ws.real, ws.spectrum);
@@ -199,8 +207,9 @@ void ConvolvePixelBox(int samples_per_pixel, FftWorkspace& ws, float* image) {
     const double x = M_PI * k * samples_per_pixel / n;
     return k == 0 ? 1.0 : std::sin(x) / x;
   };
-  for (int k = 0; k <= n / 2; ++k) tx[k] = sinc(k);
-  for (int k = 0; k < n; ++k) ty[k] = sinc(k <= n / 2 ? k : k - n);
+  auto prefilter = [&](int k) { return spline ? 1.0 / (2.0 / 3.0 + std::cos(2 * M_PI * k / n) / 3.0) : 1.0; };
+  for (int k = 0; k <= n / 2; ++k) tx[k] = sinc(k) * prefilter(k);
+  for (int k = 0; k < n; ++k) ty[k] = sinc(k <= n / 2 ? k : k - n) * prefilter(k);
   // The pixel holds s² samples: the ePSF is their sum, the box average times s².
   const double scale = static_cast<double>(samples_per_pixel) * samples_per_pixel / (static_cast<double>(n) * n);
   for (int ky = 0; ky < n; ++ky) {
@@ -356,8 +365,10 @@ void SeidelPsf::CheckInputs(const Camera& camera) {
   CheckRange(src, "psf.obscuration", lens_.obscuration, 0.0, 0.9);
   CheckRange(src, "psf.vignetting", lens_.vignetting, 0.0, 1.0);
   STARSIM_CHECK(options_.wavelengths_per_channel >= 5 && options_.field_nodes >= 2 && options_.azimuth_nodes >= 2 &&
+                options_.core_field_nodes >= 2 && options_.core_azimuth_nodes >= 2 &&
                 !options_.colour_bv.empty() && options_.colour_bv.size() <= kMaxColours);
   const Eigen::Vector2d c = camera.principal_point_px();
+  if (!camera.distortion().is_identity()) distortion_ = camera.distortion();
   cx_px_ = c.x();
   cy_px_ = c.y();
   corner_px_ = 0.0;
@@ -483,6 +494,9 @@ int SeidelPsf::ChooseSampling() {
   info_.pupil_samples_min = n * dx_m / (lambda_max_nm * 1e-9 * f_number_);
   info_.pupil_samples_max = n * dx_m / (lambda_min_nm * 1e-9 * f_number_);
   for (int ch = 0; ch < 3; ++ch) crop_half_[ch] = info_.window_half_px[ch] + 1;
+  core_half_px_ = options_.core_half_px > 0 ? options_.core_half_px : static_cast<int>(std::ceil(blur_px)) + 2;
+  core_half_px_ = std::min(core_half_px_, *std::min_element(info_.window_half_px.begin(), info_.window_half_px.end()));
+  for (int ch = 0; ch < 3; ++ch) core_crop_[ch] = core_half_px_ + 2;  // + the cubic taps' reach
   info_.enclosed_min.fill(1.0);
   return n;
 }
@@ -495,10 +509,40 @@ struct NodeInputs {
   const SeidelTableInfo* info;
   const std::array<std::vector<std::vector<double>>, 3>* colour_weights;  // [c][colour][k]
   const std::array<std::vector<PupilMask>, 3>* masks;  // per channel and λ without vignetting
-  std::array<int, 3> crop_half;
   double f_number, dx_m;
   int n, s, n_colour;
 };
+
+// The rim samples average the aperture over 4 × 4 sub-samples
+// (PupilCoverage): the pupil is the aperture convolved with that comb, so the
+// light the rim diffracts to x arrives multiplied by the comb's transform
+// squared, D(x − ε)² D(y − ε)², D(x) = sin(πx/L) / (4 sin(πx/4L)) (L = n dx,
+// the grid period), about the point ε where the rim's rays land: 4% low at
+// 8 px, 27% at 22 px for L = 70 px. That is the halo; the core's light comes
+// from the pupil's interior, which is not averaged. So the gain 1/(D² D²) is
+// applied beyond the geometric blur, ramped in over 3 px from r0 = blur + 1 px
+// (where the taper is still < 1%). The rim rays' mean landing point is
+// ε = 2 F# ⟨∇W⟩_rim = 2 F# · 2 W131 H, radially (twice coma's centroid shift).
+void ApplyEdgeTaperCorrection(int n, int s, double blur_px, double ex_px, double ey_px, float* img) {
+  auto d = [&](double k) {  // k in samples from the grid centre
+    const double x = M_PI * k / n;
+    return std::fabs(x) < 1e-12 ? 1.0 : std::sin(x) / (4 * std::sin(x / 4));
+  };
+  std::vector<double> gx(n), gy(n);
+  for (int i = 0; i < n; ++i) {
+    gx[i] = 1.0 / std::pow(d(i - n / 2 - ex_px * s), 2);
+    gy[i] = 1.0 / std::pow(d(i - n / 2 - ey_px * s), 2);
+  }
+  const double r0 = blur_px + 1, ramp = 3;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double r = std::hypot(i - n / 2, j - n / 2) / s;
+      if (r <= r0) continue;
+      const double t = std::min((r - r0) / ramp, 1.0);
+      img[static_cast<size_t>(j) * n + i] *= static_cast<float>(1.0 + t * t * (3 - 2 * t) * (gx[i] * gy[j] - 1.0));
+    }
+  }
+}
 
 // Light inside the window for a star on a pixel corner: the pixels centred
 // at ±(i + 0.5) px cover exactly [−W, W]², the least any star position's
@@ -516,7 +560,7 @@ double CornerWindowCapture(const float* img, int n, int s, int r) {
 // whole-pixel steps, so a stamp reads contiguous rows.
 void LayoutPolyphase(const float* img, int n, int s, int P, std::vector<float>& table) {
   const int np = 2 * P + 1;
-  table.resize(static_cast<size_t>(s) * s * np * np);
+  table.assign(static_cast<size_t>(s) * s * np * np + kTablePad, 0.0f);  // padded: AccumulateTaps' last block
   for (int pv = 0; pv < s; ++pv) {
     for (int pu = 0; pu < s; ++pu) {
       float* dst = table.data() + static_cast<size_t>(pv * s + pu) * np * np;
@@ -530,8 +574,9 @@ void LayoutPolyphase(const float* img, int n, int s, int P, std::vector<float>& 
 
 // One field point (h, θ): per channel the colour-weighted polychromatic PSF,
 // its ePSF, the window capture and the polyphase tables.
-void ComputeNode(const NodeInputs& in, double h, double theta, FftWorkspace& ws, std::vector<float>& poly,
-                 std::array<std::vector<std::vector<float>>, 3>& epsf, std::array<std::vector<double>, 3>& captured) {
+void ComputeNode(const NodeInputs& in, double h, double theta, const std::array<int, 3>& crop_half, bool spline, FftWorkspace& ws,
+                 std::vector<float>& poly, std::array<std::vector<std::vector<float>>, 3>& epsf,
+                 std::array<std::vector<double>, 3>& captured) {
   const int K = static_cast<int>(in.info->wavelength_nm[0].size()), n = in.n, n_colour = in.n_colour;
   const SeidelLens& lens = *in.lens;
   for (int ch = 0; ch < 3; ++ch) {
@@ -557,16 +602,21 @@ void ComputeNode(const NodeInputs& in, double h, double theta, FftWorkspace& ws,
     captured[ch].assign(n_colour, 0.0);
     for (int b = 0; b < n_colour; ++b) {
       float* img = poly.data() + static_cast<size_t>(b) * n * n;
-      ConvolvePixelBox(in.s, ws, img);
-      captured[ch][b] = CornerWindowCapture(img, n, in.s, in.info->window_half_px[ch]);
-      LayoutPolyphase(img, n, in.s, in.crop_half[ch], epsf[ch][b]);
+      const double rim_px = 2 * in.f_number * 2 * lens.w.w131_m * h / (in.dx_m * in.s);
+      ApplyEdgeTaperCorrection(n, in.s, in.info->blur_radius_max_px, rim_px * std::cos(theta), rim_px * std::sin(theta), img);
+      ConvolvePixelBox(in.s, ws, img, spline);
+      if (!spline) captured[ch][b] = CornerWindowCapture(img, n, in.s, in.info->window_half_px[ch]);
+      LayoutPolyphase(img, n, in.s, crop_half[ch], epsf[ch][b]);
     }
   }
 }
 
 }  // namespace
 
-// Field nodes: H = 0 (one node) and NT azimuths at each further H, in parallel.
+// Field nodes, in parallel: the window table (H = 0 once, then NT azimuths
+// at each further H; full window, read bilinearly) and the core table (a
+// finer (H, θ) grid with one node beyond each edge, ±core px, read by
+// Catmull–Rom in field and phase).
 void SeidelPsf::BuildFieldNodes(int n) {
   const int K = options_.wavelengths_per_channel, s = info_.samples_per_pixel;
   const double dx_m = pitch_m_ / s;
@@ -575,6 +625,10 @@ void SeidelPsf::BuildFieldNodes(int n) {
   theta_step_ = (M_PI / 4) / (NT - 1);
   const int node_count = 1 + (NH - 1) * NT;
   nodes_.assign(node_count, Node{});
+  core_h_step_ = info_.h_max / (options_.core_field_nodes - 1);
+  core_theta_step_ = (M_PI / 4) / (options_.core_azimuth_nodes - 1);
+  core_nh_ = options_.core_field_nodes + 2, core_nt_ = options_.core_azimuth_nodes + 2;
+  core_nodes_.assign(static_cast<size_t>(core_nh_) * core_nt_, Node{});
   const int n_colour = static_cast<int>(options_.colour_bv.size());
   // Per node, channel, colour: captured fraction of the window.
   std::vector<std::array<std::vector<double>, 3>> captured(node_count);
@@ -584,11 +638,13 @@ void SeidelPsf::BuildFieldNodes(int n) {
       for (int k = 0; k < K; ++k) masks[ch].push_back(MakePupilMask(lens_, 0, 1, 0, info_.wavelength_nm[ch][k] * 1e-9, f_number_, dx_m, n));
     }
   }
-  const NodeInputs in{&lens_, &info_, &colour_weights_, &masks, crop_half_, f_number_, dx_m, n, s, n_colour};
+  const NodeInputs in{&lens_, &info_, &colour_weights_, &masks, f_number_, dx_m, n, s, n_colour};
+  // Core nodes at H = 0 are all one PSF: computed once (the first), copied after.
+  const int core_jobs = (core_nh_ - 1) * core_nt_ + 1;
   // One workspace per worker, reused across chunks (allocation faults pages in).
   std::mutex pool_mutex;
   std::vector<std::unique_ptr<FftWorkspace>> pool;
-  ParallelFor(node_count, ResolveThreadCount(options_.threads), [&](int64_t begin, int64_t end) {
+  ParallelFor(node_count + core_jobs, ResolveThreadCount(options_.threads), [&](int64_t begin, int64_t end) {
     std::unique_ptr<FftWorkspace> owned;
     {
       std::lock_guard<std::mutex> lock(pool_mutex);
@@ -596,15 +652,28 @@ void SeidelPsf::BuildFieldNodes(int n) {
     }
     if (!owned) owned = std::make_unique<FftWorkspace>(n);
     std::vector<float> poly(static_cast<size_t>(n_colour) * n * n);
-    for (int64_t node = begin; node < end; ++node) {
-      const int hi = node == 0 ? 0 : 1 + static_cast<int>((node - 1) / NT);
-      const int ti = node == 0 ? 0 : static_cast<int>((node - 1) % NT);
-      ComputeNode(in, hi * h_step_, ti * theta_step_, *owned, poly, nodes_[node].epsf, captured[node]);
+    std::array<std::vector<double>, 3> unused;
+    for (int64_t job = begin; job < end; ++job) {
+      if (job < node_count) {
+        const int hi = job == 0 ? 0 : 1 + static_cast<int>((job - 1) / NT);
+        const int ti = job == 0 ? 0 : static_cast<int>((job - 1) % NT);
+        ComputeNode(in, hi * h_step_, ti * theta_step_, crop_half_, false, *owned, poly, nodes_[job].epsf, captured[job]);
+        continue;
+      }
+      // Core job q: q = 0 is H = 0; then rows H = −1, 1, 2, … steps (skipping 0).
+      const int q = static_cast<int>(job - node_count);
+      const int row = q == 0 ? 1 : (q - 1) / core_nt_ + (q - 1 >= core_nt_ ? 1 : 0);
+      const int col = q == 0 ? 1 : (q - 1) % core_nt_;
+      ComputeNode(in, (row - 1) * core_h_step_, (col - 1) * core_theta_step_, core_crop_, true, *owned, poly,
+                  core_nodes_[static_cast<size_t>(row) * core_nt_ + col].epsf, unused);
     }
     std::lock_guard<std::mutex> lock(pool_mutex);
     pool.push_back(std::move(owned));
   });
-  info_.ffts = node_count * 3 * (K + 2 * n_colour);
+  for (int col = 0; col < core_nt_; ++col) {
+    if (col != 1) core_nodes_[static_cast<size_t>(core_nt_) + col] = core_nodes_[static_cast<size_t>(core_nt_) + 1];
+  }
+  info_.ffts = (node_count + core_jobs) * 3 * (K + 2 * n_colour);
 
   for (int ch = 0; ch < 3; ++ch) {
     for (int node = 0; node < node_count; ++node) {
@@ -613,8 +682,14 @@ void SeidelPsf::BuildFieldNodes(int n) {
   }
 }
 
+Eigen::Vector2d SeidelPsf::IdealFromChief(double x_px, double y_px) const {
+  const Eigen::Vector2d chief(x_px, y_px);
+  return distortion_ ? distortion_->IdealFromDistorted(chief) : chief;
+}
+
 double SeidelPsf::FieldHeight(double x_px, double y_px) const {
-  return std::hypot(x_px - cx_px_, y_px - cy_px_) / corner_px_;
+  const Eigen::Vector2d ideal = IdealFromChief(x_px, y_px);
+  return std::hypot(ideal.x() - cx_px_, ideal.y() - cy_px_) / corner_px_;
 }
 
 double SeidelPsf::SupportRadiusPx() const {
@@ -627,6 +702,8 @@ PsfStamp SeidelPsf::Render(double x_px, double y_px, int channel) const {
 
 namespace {
 
+constexpr int kBlock = 16;
+
 // acc[k] = Σ_t w[t] · ptr[t][offset ± k]: the stamp's inner loop. Cloned for
 // wider vectors; every clone does the same float operations per element in
 // the same order (no FMA: -ffp-contract=off), so stamps are bit-identical
@@ -638,10 +715,10 @@ void AccumulateTaps(const float* const* ptr, const float* wt, int taps, long off
   // into acc reversed, then flipped. Blocks of 16 elements stay in registers
   // across the taps. Every element gets the same operations in the same
   // order as a plain loop over taps (bit-identical), but the code vectorises.
+  // The last block runs whole, past the row (acc holds a multiple of kBlock;
+  // the tables are padded by kTablePad floats), and its extra values are dropped.
   const long start = offset + (inner_sign > 0 ? 0 : -(inner_n - 1));
-  constexpr int kBlock = 16;
-  int k0 = 0;
-  for (; k0 + kBlock <= inner_n; k0 += kBlock) {
+  for (int k0 = 0; k0 < inner_n; k0 += kBlock) {
     float a[kBlock] = {};
     for (int t = 0; t < taps; ++t) {
       const float* p = ptr[t] + start + k0;
@@ -650,54 +727,159 @@ void AccumulateTaps(const float* const* ptr, const float* wt, int taps, long off
     }
     for (int j = 0; j < kBlock; ++j) acc[k0 + j] = a[j];
   }
-  for (int k = k0; k < inner_n; ++k) {
-    float a = 0.0f;
-    for (int t = 0; t < taps; ++t) a += wt[t] * ptr[t][start + k];
-    acc[k] = a;
-  }
   if (inner_sign < 0) std::reverse(acc, acc + inner_n);
 }
 
 }  // namespace
 
-PsfStamp SeidelPsf::RenderStar(double x_px, double y_px, int channel, double b_v) const {
-  const int half = info_.window_half_px[channel];
-  const int s = info_.samples_per_pixel;
-  // Field point, folded into the octant 0 ≤ θ ≤ 45° by the square's symmetry
-  // (mirror x, mirror y, swap x↔y): PSF_f(d) = PSF_{g f}(g d) for each such g,
-  // since both the lens and the pixel box are invariant under it.
-  const double fx = x_px - cx_px_, fy = y_px - cy_px_;
-  const int sx = fx < 0 ? -1 : 1, sy = fy < 0 ? -1 : 1;
+namespace {
+
+// Cubic B-spline weights of the coefficients at −1, 0, 1, 2 for a point
+// t ∈ [0, 1) past sample 0 (the coefficients are prefiltered, so the spline
+// interpolates the samples).
+std::array<double, 4> BSpline(double t) {
+  const double t2 = t * t, t3 = t2 * t, u = 1 - t;
+  return {u * u * u / 6, (3 * t3 - 6 * t2 + 4) / 6, (-3 * t3 + 3 * t2 + 3 * t + 1) / 6, t3 / 6};
+}
+
+// Catmull–Rom weights of the samples at −1, 0, 1, 2 for a point t ∈ [0, 1)
+// past sample 0: cubic, interpolating, exact for quadratics.
+std::array<double, 4> CatmullRom(double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return {0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)};
+}
+
+}  // namespace
+
+// Where a star's stamp reads the tables: the octant fold and the table
+// coordinates of stamp pixel (0, 0).
+struct SeidelPsf::StampFrame {
+  int sx, sy;
+  bool swap;
+  double h, theta;
+  int ui, uj, vi, vj;  // whole-pixel steps of (U, V) per stamp column i and row j
+};
+
+SeidelPsf::StampFrame SeidelPsf::FrameOf(double x_px, double y_px) const {
+  // Hopkins' H is paraxial: the field point is the ideal (pinhole) image,
+  // the stamp sits on the chief ray (which the distortion, W311 included, moved).
+  // Folded into the octant 0 ≤ θ ≤ 45° by the square's symmetry (mirror x,
+  // mirror y, swap x↔y): PSF_f(d) = PSF_{g f}(g d) for each such g, since
+  // both the lens and the pixel box are invariant under it.
+  const Eigen::Vector2d ideal = IdealFromChief(x_px, y_px);
+  const double fx = ideal.x() - cx_px_, fy = ideal.y() - cy_px_;
+  StampFrame f;
+  f.sx = fx < 0 ? -1 : 1, f.sy = fy < 0 ? -1 : 1;
   const double ax = std::fabs(fx), ay = std::fabs(fy);
-  const bool swap = ay > ax;
-  const double h = std::min(std::hypot(fx, fy) / corner_px_, info_.h_max);
-  const double theta = (ax == 0 && ay == 0) ? 0.0 : std::atan2(std::min(ax, ay), std::max(ax, ay));
-  // Bilinear weights over (H, θ) nodes.
-  const int NH = options_.field_nodes, NT = options_.azimuth_nodes;
-  const int hk = std::min(static_cast<int>(h / h_step_), NH - 2);
-  const double th = std::clamp(h / h_step_ - hk, 0.0, 1.0);
-  const int tk = std::min(static_cast<int>(theta / theta_step_), NT - 2);
-  const double tt = std::clamp(theta / theta_step_ - tk, 0.0, 1.0);
+  f.swap = ay > ax;
+  f.h = std::min(std::hypot(fx, fy) / corner_px_, info_.h_max);
+  f.theta = (ax == 0 && ay == 0) ? 0.0 : std::atan2(std::min(ax, ay), std::max(ax, ay));
+  f.ui = f.swap ? 0 : f.sx, f.uj = f.swap ? f.sy : 0, f.vi = f.swap ? f.sx : 0, f.vj = f.swap ? 0 : f.sy;
+  return f;
+}
+
+// Adds the taps of one table (node weight w) for a region whose first pixel
+// (i0, j0) sits at detector offset (dx, dy) from the chief ray: the phase
+// interpolation is bilinear (order 2) or the cubic B-spline of prefiltered
+// coefficients (order 4).
+void SeidelPsf::AddTaps(const StampFrame& f, const float* table, int P, double w, double dx, double dy, int order,
+                        TapList* taps) const {
+  const int s = info_.samples_per_pixel, np = 2 * P + 1;
+  const double gx = f.sx * dx, gy = f.sy * dy;
+  const double u0 = (f.swap ? gy : gx) * s, v0 = (f.swap ? gx : gy) * s;
+  const int iu = static_cast<int>(std::floor(u0)), iv = static_cast<int>(std::floor(v0));
+  const double fu = u0 - iu, fv = v0 - iv;
+  const std::array<double, 4> cu = order == 4 ? BSpline(fu) : std::array<double, 4>{0, 1 - fu, fu, 0};
+  const std::array<double, 4> cv = order == 4 ? BSpline(fv) : std::array<double, 4>{0, 1 - fv, fv, 0};
+  for (int b = 0; b < 4; ++b) {
+    for (int a = 0; a < 4; ++a) {
+      const double wt = w * cu[a] * cv[b];
+      if (wt == 0.0) continue;
+      const int uu = iu + a - 1, vv = iv + b - 1;
+      const int pu = ((uu % s) + s) % s, pv = ((vv % s) + s) % s;
+      const int U0 = (uu - pu) / s + P, V0 = (vv - pv) / s + P;
+      taps->ptr.push_back(table + static_cast<size_t>(pv * s + pu) * np * np + V0 * np + U0);
+      taps->wt.push_back(static_cast<float>(wt));
+    }
+  }
+}
+
+// Writes the region [i0, i0 + w) × [j0, j0 + h) of the stamp from the taps.
+// The loop runs along the table's rows (contiguous, stride ±1): along the
+// stamp's columns without the diagonal swap, down its rows with it.
+void SeidelPsf::FillRegion(const StampFrame& f, const TapList& taps, int np, int i0, int j0, int w, int h,
+                           PsfStamp* stamp) const {
+  const int outer_n = f.swap ? w : h, inner_n = f.swap ? h : w;
+  const long outer_step = f.swap ? static_cast<long>(f.vi) * np : static_cast<long>(f.vj) * np;
+  const int inner_sign = f.swap ? f.uj : f.ui;
+  std::vector<float> acc((inner_n + kBlock - 1) / kBlock * kBlock);
+  for (int o = 0; o < outer_n; ++o) {
+    AccumulateTaps(taps.ptr.data(), taps.wt.data(), static_cast<int>(taps.ptr.size()), o * outer_step, inner_sign,
+                   inner_n, acc.data());
+    double* out = stamp->fraction.data();
+    if (!f.swap) {
+      std::copy_n(acc.begin(), inner_n, out + static_cast<size_t>(j0 + o) * stamp->width + i0);
+    } else {
+      for (int k = 0; k < inner_n; ++k) out[static_cast<size_t>(j0 + k) * stamp->width + i0 + o] = acc[k];
+    }
+  }
+}
+
+SampledEpsf SeidelPsf::LocalEpsf(double x_px, double y_px, double b_v, double half_px) const {
+  const StampFrame f = FrameOf(x_px, y_px);
   int colour = 0;
   for (int b = 1; b < static_cast<int>(options_.colour_bv.size()); ++b) {
     if (std::fabs(b_v - options_.colour_bv[b]) < std::fabs(b_v - options_.colour_bv[colour])) colour = b;
   }
-  std::array<std::pair<int, double>, 4> node_w = {{{NodeIndex(hk, tk), (1 - th) * (1 - tt)},
-                                                    {NodeIndex(hk, tk + 1), (1 - th) * tt},
-                                                    {NodeIndex(hk + 1, tk), th * (1 - tt)},
-                                                    {NodeIndex(hk + 1, tk + 1), th * tt}}};
-  // Merge repeated nodes (all θ share the H = 0 node).
-  int n_nodes = 0;
-  std::array<std::pair<int, double>, 4> merged;
-  for (const auto& [idx, wt] : node_w) {
-    if (wt == 0.0) continue;
-    bool found = false;
-    for (int q = 0; q < n_nodes; ++q) {
-      if (merged[q].first == idx) merged[q].second += wt, found = true;
+  const int s = info_.samples_per_pixel;
+  const int ck = std::min(static_cast<int>(f.h / core_h_step_), core_nh_ - 4);
+  const std::array<double, 4> wh = CatmullRom(std::clamp(f.h / core_h_step_ - ck, 0.0, 1.0));
+  const int ct = std::min(static_cast<int>(f.theta / core_theta_step_), core_nt_ - 4);
+  const std::array<double, 4> wth = CatmullRom(std::clamp(f.theta / core_theta_step_ - ct, 0.0, 1.0));
+  SampledEpsf e;
+  e.samples_per_px = s;
+  for (int c = 0; c < 3; ++c) {
+    const int P = core_crop_[c], np = 2 * P + 1;
+    // Table fine offsets u ∈ [−P s, (P + 1) s − 1] exist; keep the grid symmetric.
+    const int H = std::min(static_cast<int>(std::ceil(half_px * s)) + 2, P * s);
+    e.half_samples = H;
+    const int n = 2 * H + 1;
+    // Detector fine offset (i − H, j − H) → table offset g d = (u, v); the
+    // polyphase index (pv s + pu) np² + V np + U splits into a part from u
+    // and one from v, each a function of i or of j alone.
+    auto u_part = [&](int u) { const int pu = ((u % s) + s) % s; return pu * np * np + (u - pu) / s + P; };
+    auto v_part = [&](int v) { const int pv = ((v % s) + s) % s; return pv * s * np * np + ((v - pv) / s + P) * np; };
+    std::vector<int> col(n), row(n);
+    for (int k = 0; k < n; ++k) {
+      const int gx = f.sx * (k - H), gy = f.sy * (k - H);
+      col[k] = f.swap ? v_part(gx) : u_part(gx);
+      row[k] = f.swap ? u_part(gy) : v_part(gy);
     }
-    if (!found) merged[n_nodes++] = {idx, wt};
+    std::vector<float> acc(static_cast<size_t>(n) * n, 0.0f);
+    for (int b = 0; b < 4; ++b) {
+      for (int a = 0; a < 4; ++a) {
+        const float w = static_cast<float>(wh[b] * wth[a]);
+        if (w == 0.0f) continue;
+        const float* table = core_nodes_[static_cast<size_t>(ck + b) * core_nt_ + (ct + a)].epsf[c][colour].data();
+        for (int j = 0; j < n; ++j) {
+          const float* t = table + row[j];
+          float* out = acc.data() + static_cast<size_t>(j) * n;
+          for (int i = 0; i < n; ++i) out[i] += w * t[col[i]];
+        }
+      }
+    }
+    e.coeff[c] = std::move(acc);
   }
+  return e;
+}
 
+PsfStamp SeidelPsf::RenderStar(double x_px, double y_px, int channel, double b_v) const {
+  const int half = info_.window_half_px[channel];
+  const StampFrame f = FrameOf(x_px, y_px);
+  int colour = 0;
+  for (int b = 1; b < static_cast<int>(options_.colour_bv.size()); ++b) {
+    if (std::fabs(b_v - options_.colour_bv[b]) < std::fabs(b_v - options_.colour_bv[colour])) colour = b;
+  }
   PsfStamp stamp;
   stamp.x0 = static_cast<int>(std::floor(x_px - half));
   stamp.y0 = static_cast<int>(std::floor(y_px - half));
@@ -705,46 +887,47 @@ PsfStamp SeidelPsf::RenderStar(double x_px, double y_px, int channel, double b_v
   stamp.height = static_cast<int>(std::floor(y_px + half)) - stamp.y0 + 1;
   stamp.fraction.assign(static_cast<size_t>(stamp.width) * stamp.height, 0.0);
 
-  // Table coordinates (fine samples from the chief ray; u along the table's
-  // rows, v down its columns) of a detector offset d: g d · s.
-  const double gx0 = sx * (stamp.x0 + 0.5 - x_px), gy0 = sy * (stamp.y0 + 0.5 - y_px);
-  const double u0 = (swap ? gy0 : gx0) * s, v0 = (swap ? gx0 : gy0) * s;
-  const int iu = static_cast<int>(std::floor(u0)), iv = static_cast<int>(std::floor(v0));
-  const double fu = u0 - iu, fv = v0 - iv;
-  const int P = crop_half_[channel], np = 2 * P + 1;
-  // Whole-pixel steps of (U, V) per stamp column i and row j.
-  const int ui = swap ? 0 : sx, uj = swap ? sy : 0, vi = swap ? sx : 0, vj = swap ? 0 : sy;
-  // 16 taps: 4 nodes × the bilinear corners (iu + a, iv + b), each a phase
-  // table and a start; the same fractional offset for every pixel.
-  std::array<const float*, 16> ptr;
-  std::array<float, 16> wt;
-  int taps = 0;
-  for (int q = 0; q < n_nodes; ++q) {
-    const float* node_table = nodes_[merged[q].first].epsf[channel][colour].data();
-    for (int b = 0; b < 2; ++b) {
-      for (int a = 0; a < 2; ++a) {
-        const int uu = iu + a, vv = iv + b;
-        const int pu = ((uu % s) + s) % s, pv = ((vv % s) + s) % s;
-        const int U0 = (uu - pu) / s + P, V0 = (vv - pv) / s + P;
-        ptr[taps] = node_table + static_cast<size_t>(pv * s + pu) * np * np + V0 * np + U0;
-        wt[taps++] = static_cast<float>(merged[q].second * (a ? fu : 1 - fu) * (b ? fv : 1 - fv));
-      }
+  // The window: bilinear over the 4 surrounding (H, θ) nodes and in phase.
+  const int NH = options_.field_nodes, NT = options_.azimuth_nodes;
+  const int hk = std::min(static_cast<int>(f.h / h_step_), NH - 2);
+  const double th = std::clamp(f.h / h_step_ - hk, 0.0, 1.0);
+  const int tk = std::min(static_cast<int>(f.theta / theta_step_), NT - 2);
+  const double tt = std::clamp(f.theta / theta_step_ - tk, 0.0, 1.0);
+  const double dx0 = stamp.x0 + 0.5 - x_px, dy0 = stamp.y0 + 0.5 - y_px;
+  TapList taps;
+  taps.ptr.reserve(256), taps.wt.reserve(256);
+  const std::array<std::pair<int, double>, 4> node_w = {{{NodeIndex(hk, tk), (1 - th) * (1 - tt)},
+                                                          {NodeIndex(hk, tk + 1), (1 - th) * tt},
+                                                          {NodeIndex(hk + 1, tk), th * (1 - tt)},
+                                                          {NodeIndex(hk + 1, tk + 1), th * tt}}};
+  for (const auto& [idx, wt] : node_w) {
+    if (wt != 0.0) AddTaps(f, nodes_[idx].epsf[channel][colour].data(), crop_half_[channel], wt, dx0, dy0, 2, &taps);
+  }
+  FillRegion(f, taps, 2 * crop_half_[channel] + 1, 0, 0, stamp.width, stamp.height, &stamp);
+
+  // The core (±core px about the chief ray): Catmull–Rom over 4 × 4 core
+  // nodes and in phase, overwriting the window's values there.
+  const int core = core_half_px_;
+  const int i0 = static_cast<int>(std::ceil(x_px - 0.5 - core)) - stamp.x0;
+  const int j0 = static_cast<int>(std::ceil(y_px - 0.5 - core)) - stamp.y0;
+  const int i1 = static_cast<int>(std::floor(x_px - 0.5 + core)) - stamp.x0;
+  const int j1 = static_cast<int>(std::floor(y_px - 0.5 + core)) - stamp.y0;
+  const int ck = std::min(static_cast<int>(f.h / core_h_step_), core_nh_ - 4);
+  const std::array<double, 4> wh = CatmullRom(std::clamp(f.h / core_h_step_ - ck, 0.0, 1.0));
+  const int ct = std::min(static_cast<int>(f.theta / core_theta_step_), core_nt_ - 4);
+  const std::array<double, 4> wth = CatmullRom(std::clamp(f.theta / core_theta_step_ - ct, 0.0, 1.0));
+  taps.ptr.clear(), taps.wt.clear();
+  const double cdx = stamp.x0 + i0 + 0.5 - x_px, cdy = stamp.y0 + j0 + 0.5 - y_px;
+  for (int b = 0; b < 4; ++b) {
+    for (int a = 0; a < 4; ++a) {
+      const double wt = wh[b] * wth[a];
+      if (wt == 0.0) continue;
+      // Stored rows/columns start one node before H = 0 and θ = 0.
+      const Node& node = core_nodes_[static_cast<size_t>(ck + b) * core_nt_ + (ct + a)];
+      AddTaps(f, node.epsf[channel][colour].data(), core_crop_[channel], wt, cdx, cdy, 4, &taps);
     }
   }
-  // The loop runs along the table's rows (contiguous, stride ±1): along the
-  // stamp's columns without the diagonal swap, down its rows with it.
-  const int outer_n = swap ? stamp.width : stamp.height, inner_n = swap ? stamp.height : stamp.width;
-  const long outer_step = swap ? static_cast<long>(vi) * np : static_cast<long>(vj) * np;
-  const int inner_sign = swap ? uj : ui;
-  std::vector<float> acc(inner_n);
-  for (int o = 0; o < outer_n; ++o) {
-    AccumulateTaps(ptr.data(), wt.data(), taps, o * outer_step, inner_sign, inner_n, acc.data());
-    if (!swap) {
-      std::copy(acc.begin(), acc.end(), stamp.fraction.begin() + static_cast<size_t>(o) * stamp.width);
-    } else {
-      for (int k = 0; k < inner_n; ++k) stamp.fraction[static_cast<size_t>(k) * stamp.width + o] = acc[k];
-    }
-  }
+  FillRegion(f, taps, 2 * core_crop_[channel] + 1, i0, j0, i1 - i0 + 1, j1 - j0 + 1, &stamp);
   return stamp;
 }
 

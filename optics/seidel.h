@@ -23,11 +23,19 @@
 // aperture, 0 in the central obscuration and where vignetting clips it) is
 // sampled on an M × M grid whose image-plane sample is dx = pitch / s, the
 // same for every wavelength (the pupil's diameter in samples, M dx / (λ F#),
-// scales as 1/λ). Intensity PSF = |FFT|², normalised to the unvignetted pupil
-// (so it sums to 1 without vignetting). Q = λ F# / dx ≥ 2 at the shortest
-// wavelength (intensity Nyquist); M is chosen so the geometric blur plus the
-// window fits in half the grid (no aliasing of the core; the pupil phase is then
-// sampled at < π per sample).
+// scales as 1/λ). Intensity PSF = |FFT|², normalised to the unvignetted
+// pupil's area (its integral over the plane is 1 without vignetting). Q = λ F#
+// / dx ≥ 2 at the shortest wavelength (intensity Nyquist); M is chosen so the
+// geometric blur plus the window fits in half the grid (no aliasing of the
+// core; the pupil phase is then sampled at < π per sample).
+//
+// Stamps (docs/lens_model.md, "Field dependence" and "Accuracy"): a window
+// table (full stamp, coarse (H, θ) nodes, bilinear) carries the halo; a core
+// table (±(blur + 2) px, a finer (H, θ) grid read by Catmull–Rom, cubic
+// B-spline in the sub-pixel phase) carries the star's image. Against an
+// independent Fourier-optics PSF (tests/optics/seidel_reference_test.cc)
+// stamps agree to ≤ 0.14% of the peak, enclosed energy to ≤ 0.04%, centroids
+// to ≤ 5e-4 px.
 //
 // W311 (pure tilt) moves the image and does not change its shape: it is not in
 // the PSF table but in the chief ray, as the exactly equivalent radial cubic
@@ -36,11 +44,13 @@
 
 #include <array>
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "optics/camera.h"
 #include "optics/psf.h"
+#include "optics/sampled_epsf.h"
 #include "optics/spectrum.h"
 
 namespace starsim::optics {
@@ -100,8 +110,10 @@ PupilSample PupilCoverage(double obscuration, double px, double py, double hw, d
 
 // The open pupil samples for one wavelength and field point: grid index,
 // amplitude (with the (−1)^(i+j) that centres the chief ray) and normalised
-// coordinates; norm = n² Σ|P_disc|², which makes the unvignetted, unobscured
-// PSF sum to 1 (Parseval). Pupil axes are the detector axes; (cos_t, sin_t)
+// coordinates; norm = n² π R² (R the pupil radius in samples, the continuous
+// disc's area), which gives the unvignetted PSF its true peak and total 1 over
+// the plane; the grid itself holds Σ|P|²/πR² (≈ 1 − 1/(3R): the halo the
+// rim's sub-sampling tapers, restored in the table build). Pupil axes are the detector axes; (cos_t, sin_t)
 // is the field's radial direction, for the vignetting. The pupil radius in
 // samples is n dx / (2 λ F#). Shared by MonochromaticPsf, the PSF table and
 // calib's lens-survey model.
@@ -127,6 +139,11 @@ struct SeidelPsfOptions {
   int azimuth_nodes = 3;            // θ nodes over [0°, 45°]; the rest by the square's symmetry
   std::vector<double> colour_bv = {0.0, 0.65, 1.4};  // star-colour bins (nearest is used)
   double min_enclosed = 0.995;      // of each channel's light inside the stamp window
+  // The core table: a finer (H, θ) grid over ±core_half_px about the chief
+  // ray, read by Catmull–Rom in field and phase (docs/lens_model.md, "Accuracy").
+  int core_field_nodes = 8;         // H nodes from 0 to H_max (plus one beyond each end)
+  int core_azimuth_nodes = 4;       // θ nodes over [0°, 45°] (plus one beyond each end)
+  int core_half_px = 0;             // 0: the geometric blur radius + 2 px
   int threads = 0;
   std::string source = "lens";      // names the input in error messages
 };
@@ -158,6 +175,16 @@ class SeidelPsf final : public Psf {
   PsfStamp RenderStar(double x_px, double y_px, int channel, double b_v) const override;
   double SupportRadiusPx() const override;
 
+  // The star's ePSF over ±half_px about its chief ray at (x_px, y_px) for
+  // fitting: the core table's cubic B-spline coefficients, interpolated in
+  // (H, θ) exactly as RenderStar does and turned to the detector's axes, so
+  // Value() at a pixel's offset reproduces RenderStar's core value. half_px
+  // is capped at the core table (CoreHalfPx()).
+  SampledEpsf LocalEpsf(double x_px, double y_px, double b_v, double half_px) const;
+  int CoreHalfPx() const { return core_half_px_; }
+
+  // Hopkins' (paraxial) field height of the star whose chief ray lands at
+  // (x_px, y_px): the camera's distortion undone, then the radius / corner.
   double FieldHeight(double x_px, double y_px) const;
   const SeidelTableInfo& info() const { return info_; }
   const SeidelLens& lens() const { return lens_; }
@@ -167,7 +194,17 @@ class SeidelPsf final : public Psf {
     // [channel][colour] pixel-integrated PSF (ePSF) on the fine grid, cropped.
     std::array<std::vector<std::vector<float>>, 3> epsf;
   };
+  struct StampFrame;
+  struct TapList {
+    std::vector<const float*> ptr;
+    std::vector<float> wt;
+  };
+  StampFrame FrameOf(double x_px, double y_px) const;
+  void AddTaps(const StampFrame& f, const float* table, int P, double w, double dx, double dy, int order,
+               TapList* taps) const;
+  void FillRegion(const StampFrame& f, const TapList& taps, int np, int i0, int j0, int w, int h, PsfStamp* stamp) const;
   int NodeIndex(int h_index, int theta_index) const;
+  Eigen::Vector2d IdealFromChief(double x_px, double y_px) const;
   void Build(const Camera& camera, const QuantumEfficiency& qe);
   void CheckInputs(const Camera& camera);
   void ChooseWavelengths(const QuantumEfficiency& qe);
@@ -176,10 +213,17 @@ class SeidelPsf final : public Psf {
 
   SeidelLens lens_;
   SeidelPsfOptions options_;
+  std::optional<Distortion> distortion_;  // the camera's, W311 included; none if identity
   double f_number_ = 0, pitch_m_ = 0, cx_px_ = 0, cy_px_ = 0, corner_px_ = 0;
   std::array<int, 3> crop_half_{};  // table radius in whole pixels (window + 1), per channel
   double h_step_ = 0, theta_step_ = 0;
   std::vector<Node> nodes_;
+  // The core table: rows H = −1 … core_field_nodes steps, columns θ = −1 …
+  // core_azimuth_nodes steps (core_nh_ × core_nt_), ±core_crop_ px.
+  std::vector<Node> core_nodes_;
+  int core_nh_ = 0, core_nt_ = 0, core_half_px_ = 0;
+  double core_h_step_ = 0, core_theta_step_ = 0;
+  std::array<int, 3> core_crop_{};
   std::array<std::vector<std::vector<double>>, 3> colour_weights_;  // [c][colour][k]
   SeidelTableInfo info_;
 };

@@ -143,19 +143,25 @@ TEST(SeidelPsf, NoAberrationIsTheAiryPattern) {
   std::printf("measured: peak / Airy peak = %.5f (grids %.5f, %.5f)\n", peak_inf, peak[0], peak[1]);
 }
 
-TEST(SeidelPsf, SumsToOneByParseval) {
+// The intensity is normalised to the continuous pupil's area π R² (R the
+// radius in samples), so the peak is right; the grid then sums (Parseval) to
+// Σ|P|²/πR². The area-weighted rim samples (coverage c) hold c² < c of it:
+// for a straight edge at a uniform offset ⟨c − c²⟩ = 1/6 per sample of rim,
+// so the grid lacks 2πR/6 / πR² = 1/(3R): the halo that the rim's
+// sub-sampling tapers (restored in the table, EdgeTaperCorrection).
+TEST(SeidelPsf, SumsToThePupilsSquaredCoverageByParseval) {
   SeidelLens lens = SeidelLens::ThesisPrototype();
+  const double radius_samples = 0.5 * 384 * (2.2e-6 / 6) / (550e-9 * 2.0);
   for (double h : {0.0, 0.6, 1.0}) {
     const PsfGrid g = MonochromaticPsf(lens, 2.0, h, 0.7, 550e-9, 384, 2.2e-6 / 6, false);
-    EXPECT_NEAR(g.Sum(), 1.0, 1e-6) << "H = " << h;
-    std::printf("measured: thesis lens H = %.1f monochromatic PSF sum − 1 = %.2e\n", h, g.Sum() - 1.0);
+    EXPECT_NEAR((1.0 - g.Sum()) * 3 * radius_samples, 1.0, 0.1) << "H = " << h;
+    std::printf("measured: thesis lens H = %.1f monochromatic PSF sum − 1 = %.2e (rim estimate −1/(3R) = %.2e)\n", h,
+                g.Sum() - 1.0, -1 / (3 * radius_samples));
   }
-  // An obscuration removes (1 − ε²) of the light, up to the pixelation of its
-  // edge: ~one sample of its circumference, ε / R for a pupil radius of R samples.
+  // An obscuration removes ε² of the light and adds its own rim (ε R samples).
   lens.obscuration = 0.3;
   const PsfGrid g = MonochromaticPsf(lens, 2.0, 0.5, 0.0, 550e-9, 384, 2.2e-6 / 6, false);
-  const double radius_samples = 0.5 * 384 * (2.2e-6 / 6) / (550e-9 * 2.0);
-  EXPECT_NEAR(g.Sum(), 1.0 - 0.09, 0.3 / radius_samples);
+  EXPECT_NEAR(g.Sum(), 1.0 - 0.09 - 1.3 / (3 * radius_samples), 0.2 / radius_samples);
 }
 
 // Maréchal: S ≈ exp(−(2π σ_W / λ)²) for σ_W ≤ λ/14, within 2% (the acceptance).
