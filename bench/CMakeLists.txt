@@ -21,3 +21,5 @@ target_link_libraries(lens_bench PRIVATE starsim::scenarios starsim_bench_main s
 add_executable(study_bench study_bench.cc)
 target_link_libraries(study_bench PRIVATE starsim::scenarios starsim_bench_main starsim_warnings)
 target_compile_definitions(study_bench PRIVATE STARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(psf_fit_bench psf_fit_bench.cc)
+target_link_libraries(psf_fit_bench PRIVATE starsim::calib starsim_bench_main starsim_warnings)

@@ -11,5 +11,6 @@ starsim_add_library(calib
     # lab forward model (eq. 2.1–2.25)
     lab_model.cc lab_calibration.cc
     psf_survey.cc lens_calibration.cc  # lens survey, chapter 4 (docs/lens_survey.md)
+    psf_fit.cc  # PSF-matched centroiding (issue 21)
   PUBLIC_DEPS starsim::core starsim::optics starsim::detector Eigen3::Eigen Ceres::ceres)
 target_link_libraries(starsim_calib PRIVATE nlohmann_json::nlohmann_json)

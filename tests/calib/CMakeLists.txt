@@ -10,3 +10,4 @@ starsim_add_test(photon_transfer_test SRCS photon_transfer_test.cc DEPS starsim:
 starsim_add_test(dark_fpn_test SRCS dark_fpn_test.cc DEPS starsim::calib)
 starsim_add_test(lens_calibration_test SRCS lens_calibration_test.cc DEPS starsim::calib starsim::sim)
 starsim_add_test(psf_survey_test SRCS psf_survey_test.cc DEPS starsim::calib)
+starsim_add_test(psf_fit_test SRCS psf_fit_test.cc DEPS starsim::calib)
