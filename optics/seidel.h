@@ -34,8 +34,8 @@
 // table (±(blur + 2) px, a finer (H, θ) grid read by Catmull–Rom, cubic
 // B-spline in the sub-pixel phase) carries the star's image. Against an
 // independent Fourier-optics PSF (tests/optics/seidel_reference_test.cc)
-// stamps agree to ≤ 0.14% of the peak, enclosed energy to ≤ 0.04%, centroids
-// to ≤ 5e-4 px.
+// stamps agree to ≤ 0.2% of the peak, enclosed energy to ≤ 0.04%, centroids
+// to ≤ 8e-4 px.
 //
 // W311 (pure tilt) moves the image and does not change its shape: it is not in
 // the PSF table but in the chief ray, as the exactly equivalent radial cubic

@@ -145,6 +145,11 @@ TEST_F(SeidelReferenceTest, Study) {
   }
   std::vector<std::pair<double, double>> phases = {{0.5, 0.5}, {0.0, 0.0}, {0.25, 0.75}, {0.9, 0.1}};
   if (centre_only) phases.resize(1);
+  if (const char* ph = std::getenv("STARSIM_PSF_PHASE")) {
+    double px = 0, py = 0;
+    std::sscanf(ph, "%lf,%lf", &px, &py);
+    phases = {{px, py}};
+  }
   for (double h : hs) {
     for (double az : {0.0, 11.25, 30.0}) {
       if (h == 0 && az > 0) continue;
