@@ -62,6 +62,26 @@ TEST_F(PsfFitTest, LocalEpsfReproducesTheRenderedCore) {
   }
 }
 
+// SampleEpsf (any optics::Psf): the prefiltered spline interpolates the
+// rendered samples, so at a sampled phase it returns the stamp's values.
+TEST_F(PsfFitTest, SampledEpsfOfAnyPsfInterpolatesItsSamples) {
+  const double x = 1700.0 + 0.5 - 2.0 / 6, y = 400.0 + 0.5 - 5.0 / 6;  // phases (2, 5) of s = 6
+  const optics::SampledEpsf e = SampleEpsf(*psf_, 1700.2, 400.7, kBv, 6, 4);
+  for (int c = 0; c < 3; ++c) {
+    const optics::PsfStamp st = psf_->RenderStar(x, y, c, kBv);
+    double peak = 0, worst = 0;
+    for (double v : st.fraction) peak = std::max(peak, v);
+    for (int j = 0; j < st.height; ++j)
+      for (int i = 0; i < st.width; ++i) {
+        const double dx = st.x0 + i + 0.5 - x, dy = st.y0 + j + 0.5 - y;
+        if (std::fabs(dx) > 4 || std::fabs(dy) > 4) continue;
+        double gx, gy;
+        worst = std::max(worst, std::fabs(e.Value(c, dx, dy, &gx, &gy) - st.fraction[static_cast<size_t>(j) * st.width + i]));
+      }
+    EXPECT_LT(worst / peak, 1e-5) << "channel " << c;
+  }
+}
+
 struct Stats {
   double bias_x = 0, bias_y = 0, rms_over_crb = 0, nees_half = 0, rms_px = 0;
   int n = 0, failed = 0;
