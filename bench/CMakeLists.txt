@@ -25,3 +25,5 @@ add_executable(apparent_bench apparent_bench.cc)  # apparent place per frame (is
 target_link_libraries(apparent_bench PRIVATE starsim::sim starsim_bench_main starsim_warnings)
 add_executable(star_id_bench star_id_bench.cc)
 target_link_libraries(star_id_bench PRIVATE starsim::calib starsim::sim starsim_bench_main starsim_warnings)
+add_executable(psf_fit_bench psf_fit_bench.cc)
+target_link_libraries(psf_fit_bench PRIVATE starsim::calib starsim_bench_main starsim_warnings)

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/units.h"
 #include "calib/star_id.h"
 #include "core/random.h"
 #include "sim/catalog.h"
@@ -29,7 +30,6 @@ namespace {
 using namespace starsim;
 using calib::testing::SynthListOptions;
 
-constexpr double kArcsecPerRad = 180 / M_PI * 3600;
 constexpr int kFrames = 1000;
 
 const std::vector<calib::StarIdCatalogStar>& Catalog() {

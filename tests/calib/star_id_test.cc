@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/units.h"
 #include "calib/star_id.h"
 #include "core/errors.h"
 #include "core/random.h"
@@ -24,7 +25,6 @@ namespace {
 using testing::MakeCentroidList;
 using testing::SynthListOptions;
 
-constexpr double kArcsecPerRad = 180 / M_PI * 3600;
 
 const std::vector<StarIdCatalogStar>& Catalog() {
   static const std::vector<StarIdCatalogStar> c = testing::StarIdCatalog(sim::LoadEmbeddedCatalog());
