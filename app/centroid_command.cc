@@ -18,6 +18,7 @@
 
 #include "calib/detection.h"
 #include "core/atomic_file.h"
+#include "core/conventions.h"
 #include "core/errors.h"
 #include "core/progress.h"
 #include "detector/fits_io.h"
@@ -69,7 +70,7 @@ int RunCentroid(const CentroidArgs& a) {
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) throw InputError(a.frames_dir, "--frames", "no FITS frames", "0 files", ">= 1 *.fits frame");
-  std::string csv = "# starsim centroid: x_px, y_px continuous image coordinates, full sensor grid, pixel (i, j) centre at (i + 0.5, j + 0.5)\n";
+  std::string csv = std::string("# starsim centroid: x_px, y_px on the full sensor grid; ") + kPixelConvention + "\n";
   csv += "file,frame_index,star,x_px,y_px,sigma_x_px,sigma_y_px,flux_e,psf_sigma_px,snr,saturated,ok,message\n";
   size_t stars = 0;
   ProgressMeter meter("frames", static_cast<int64_t>(files.size()));

@@ -17,6 +17,7 @@
 #include <Eigen/Dense>
 
 #include "core/atomic_file.h"
+#include "core/conventions.h"
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "core/plot.h"
@@ -193,7 +194,7 @@ int RunPsfMap(const PsfMapArgs& args) {
   std::snprintf(bv, sizeof bv, "%.2f", args.b_v);
   std::string csv = "# starsim psf-map: bivariate-normal fits (Dzamba 2009 eq. 4.4-4.7) to the " + args.channel +
                     " PSF of " + sc.source_name + ", B-V " + bv + "\n";
-  csv += "# pixel convention: continuous, centre of pixel (i, j) at (i + 0.5, j + 0.5)\n";
+  csv += std::string("# pixel convention: ") + kPixelConvention + "\n";
   csv += "x_px,y_px,field_height,amplitude,mu_x_px,mu_y_px,sigma_x_px,sigma_y_px,rho_xy,rms_residual,iterations\n";
   char row[320];
   plot::Map sx{"sigma_x", "x (px)", "y (px)", "px", nx, ny, {}, 0, double(width), 0, double(height)};

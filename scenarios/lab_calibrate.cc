@@ -12,6 +12,7 @@
 
 #include "calib/detection.h"
 #include "core/atomic_file.h"
+#include "core/conventions.h"
 #include "core/errors.h"
 #include "core/plot.h"
 #include "detector/detector_model.h"
@@ -598,7 +599,7 @@ void WriteReports(const LabScenario& sc, const LabCalibrateOptions& o, const Lab
     std::ostringstream os;
     os.precision(10);
     os << "# calibration points of the densest grid and the residuals of each model (" << head << ")\n"
-       << "# pixel coordinates: continuous, pixel (i, j) centred at (i + 0.5, j + 0.5)\n"
+       << "# pixel coordinates: " << kPixelConvention << "\n"
        << "model,projector_x_px,projector_y_px,sensor_x_px,sensor_y_px,sigma_x_px,sigma_y_px,residual_x_px,residual_y_px,residual_deg\n";
     for (const auto* gs : {&s.thesis, &s.extended}) {
       if (gs->empty()) continue;

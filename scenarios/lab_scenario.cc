@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/atomic_file.h"
+#include "core/conventions.h"
 #include "core/errors.h"
 #include "core/hash.h"
 #include "detector/exr_io.h"
@@ -169,7 +170,7 @@ std::string FormatTruthCsv(const LabScenario& sc, const sim::LabRig& rig, const 
   std::ostringstream os;
   os.precision(12);
   os << "# starsim lab truth: one row per projected point (docs/lab.md)\n"
-     << "# pixel coordinates: continuous, origin at the outer corner of the first pixel; pixel (i, j) is centred at (i + 0.5, j + 0.5)\n"
+     << "# pixel coordinates: " << kPixelConvention << "\n"
      << "# screen_*_m: the hit on the screen in the projector frame (origin at the projector pinhole, +z along its boresight)\n"
      << "# x_px, y_px: where the sensor images the point (chief ray, with the lens distortion); ideal_*: before the distortion\n"
      << "# dir_*: unit direction of the point in the sensor frame; model_*: the thesis forward model (eq. 2.1-2.25) with the rig's true parameters\n"
@@ -219,7 +220,7 @@ nlohmann::json TruthJson(const LabScenario& sc, const sim::LabRig& rig, int fram
                           sc.rig.sensor.camera.distortion.model != optics::DistortionModel::kBrownConrady;
   j["focus_distance_m"] = rig.focus_distance_m();
   j["rig_yaml"] = sc.canonical_text;
-  j["pixel_convention"] = "continuous; pixel (i, j) centred at (i + 0.5, j + 0.5)";
+  j["pixel_convention"] = kPixelConvention;
   return j;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/atomic_file.h"
+#include "core/conventions.h"
 #include "core/version.h"
 #include "core/units.h"
 #include "detector/bayer.h"
@@ -55,8 +56,7 @@ std::string FormatTruthCsv(const Catalog& catalog, const std::vector<StarTruth>&
   std::string out;
   out += "# starsim truth: one row per catalog star whose image centre lies on the detector\n";
   out += "# catalog: " + catalog.name + "; epoch " + catalog.epoch + " (ICRS)\n";
-  out += "# pixel convention: continuous image coordinates, origin at the outer corner of the first pixel;"
-         " the centre of pixel (column i, row j) is (i + 0.5, j + 0.5); FITS pixel = x_px + 0.5\n";
+  out += std::string("# pixel convention: ") + kPixelConvention + "\n";
   out += "# expected_e_*: mean electrons of the whole star if every pixel had that colour filter"
          " (before noise; multiply by the PSF fraction per pixel)\n";
   out += "# x_px, y_px: chief ray (pinhole + lens distortion, incl. Seidel W311), where the PSF is centred;"
@@ -134,7 +134,7 @@ nlohmann::json SkyTruthJson(const SkyTruthContext& c, const SkyFrame& f, const W
   j["exposure_s"] = c.exposure_s;
   j["sky_background_e_per_px"] = f.sky_e_per_px;
   j["window_px"] = {f.frame.meta.origin_x_px, f.frame.meta.origin_y_px, f.frame.width(), f.frame.height()};
-  j["pixel_convention"] = "continuous; centre of pixel (i, j) at (i + 0.5, j + 0.5); FITS = +0.5";
+  j["pixel_convention"] = kPixelConvention;
   j["wcs"] = {{"sip", wcs.sip}, {"sip_order", wcs.sip_order},
               {"max_forward_residual_px", wcs.max_forward_residual_px},
               {"max_inverse_residual_px", wcs.max_inverse_residual_px}};

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "core/conventions.h"
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "core/random.h"
@@ -63,7 +64,7 @@ const char* Status(double scale) { return scale == 0.0 ? "missing" : scale == 1.
 
 void WriteFrameExtras(const fs::path& dir, const std::string& stem, const SkyPipeline& pipe, const sim::SkyFrame& f,
                       const FrameRobustness& r, nlohmann::json* record) {
-  std::string csv = "# starsim dataset stars; positions: continuous pixels, centre of pixel (i, j) at (i + 0.5, j + 0.5), at t_ref\n";
+  std::string csv = std::string("# starsim dataset stars; positions at t_ref; ") + kPixelConvention + "\n";
   csv += "id,catalog_v_mag,rendered_v_mag,status,x_px,y_px,centroid_x_px,centroid_y_px\n";
   char line[256];
   for (const sim::StarTruth& t : f.stars) {
