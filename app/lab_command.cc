@@ -12,6 +12,7 @@
 
 #include "core/errors.h"
 #include "core/progress.h"
+#include "core/units.h"
 #include "app/commands.h"
 #include "scenarios/lab_calibrate.h"
 #include "scenarios/lab_scenario.h"
@@ -121,14 +122,14 @@ int RunLabCalibrate(const LabCalibrateArgs& a) {
   const auto s = RunLabCalibration(sc, o, a.out_dir, [](const std::string& line) { std::fprintf(stderr, "lab calibrate: %s\n", line.c_str()); });
   const auto& g = s.thesis.back();
   std::printf("starsim: lab calibration of %s: %d frames, grid %dx%d thesis-14 rms %.4f px, mean residual %.5f deg",
-              sc.source_name.c_str(), s.frames_imaged, g.columns, g.rows, g.fit.rms_px, g.fit.mean_angle_rad * 180.0 / M_PI);
-  if (g.has_truth) std::printf(", mean placement %.6f deg", g.placement_mean_rad * 180.0 / M_PI);
+              sc.source_name.c_str(), s.frames_imaged, g.columns, g.rows, g.fit.rms_px, DegFromRad(g.fit.mean_angle_rad));
+  if (g.has_truth) std::printf(", mean placement %.6f deg", DegFromRad(g.placement_mean_rad));
   if (!s.extended.empty() && s.extended.back().has_truth) {
-    std::printf("; extended-17 mean placement %.6f deg", s.extended.back().placement_mean_rad * 180.0 / M_PI);
+    std::printf("; extended-17 mean placement %.6f deg", DegFromRad(s.extended.back().placement_mean_rad));
   }
   if (s.mock.steps > 0) {
-    std::printf("; mock arc %.5f deg, dihedral %.5f deg (means)", s.mock.measured.arc_mean_rad * 180.0 / M_PI,
-                s.mock.measured.dihedral_mean_rad * 180.0 / M_PI);
+    std::printf("; mock arc %.5f deg, dihedral %.5f deg (means)", DegFromRad(s.mock.measured.arc_mean_rad),
+                DegFromRad(s.mock.measured.dihedral_mean_rad));
   }
   std::printf("; wrote %s in %.1f s\n", a.out_dir.c_str(), s.seconds);
   return 0;
