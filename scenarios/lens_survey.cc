@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "core/plot.h"
 #include "core/units.h"
 #include "detector/fits_io.h"
@@ -328,9 +329,7 @@ LensSurveySummary RunLensSurvey(const LensSurveyScenario& sc, const std::string&
 int RunLensSurveyFile(const std::string& path, const std::string& out_dir, std::optional<int> threads) {
   LensSurveyScenario sc = ParseLensSurveyScenario(ReadFileToString(path), path);
   if (threads) sc.threads = sc.rig.threads = *threads;
-  const LensSurveySummary s = RunLensSurvey(sc, out_dir, [](const std::string& stage, int done, int total) {
-    std::fprintf(stderr, "progress: %s %d/%d\n", stage.c_str(), done, total);
-  });
+  const LensSurveySummary s = RunLensSurvey(sc, out_dir, MakeStageProgress());
   std::printf("starsim: lens survey of %s: %d images, %d ok; PSF fits %.2f s + model %.2f s = %.2f s; report in %s/report.md\n",
               path.c_str(), s.images, s.ok, s.survey_s, s.model_s, s.survey_s + s.model_s, out_dir.c_str());
   for (const auto& a : s.acceptance) std::printf("  %s\n", a.c_str());
