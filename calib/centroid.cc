@@ -536,7 +536,7 @@ Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const S
                      "[0, " + std::to_string(frame.width()) + ") x [0, " + std::to_string(frame.height()) + ")");
   }
   const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
-  const int max_dn = frame.MaxDn();
+  const double saturation_dn = frame.SaturationDn();  // full-well clipping, below the ADC maximum
   const double read_var = options.noise.read_noise_e * options.noise.read_noise_e + 1.0 / (12.0 * gain * gain) +
                           std::max(options.noise.extra_var_e2, 0.0);
   const int h = std::max(options.half_px, 1);
@@ -566,7 +566,7 @@ Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const S
     if (x <= 0 || y <= 0 || x + 1 >= frame.width() || y + 1 >= frame.height()) return false;
     const double v = excess(x, y);
     const double sigma = std::sqrt(std::max(bg[static_cast<int>(frame.ChannelOf(x, y))], 0.0) + read_var);
-    if (v <= 5.0 * sigma || frame.dn.at(x, y) >= max_dn) return false;
+    if (v <= 5.0 * sigma || frame.dn.at(x, y) >= saturation_dn) return false;  // a clipped core is not hot
     return IsSharpPixel(excess, x, y, frame.width(), frame.height(), v, 6.0);
   };
   Stamp s;
@@ -582,7 +582,7 @@ Stamp ExtractStamp(const detector::Frame& frame, int peak_x, int peak_y, const S
     p.signal_e = (dn - black) / gain;
     p.background_e = bg[static_cast<int>(frame.ChannelOf(x, y))];
     p.read_var_e2 = read_var;
-    p.saturated = dn >= max_dn;
+    p.saturated = dn >= saturation_dn;
     return p;
   };
   if (options.mode == BayerMode::kBin2x2) {

@@ -529,7 +529,10 @@ void ComponentCandidates(const detector::Frame& frame, const Component& c, const
 bool CandidateDetection(const detector::Frame& frame, const Candidate& cand, const HotList& hot_list,
                         const DetectionOptions& o, Detection* out) {
   const double gain = frame.meta.gain_dn_per_e, black = frame.meta.black_level_dn;
-  const int max_dn = frame.MaxDn(), width = frame.width();
+  // Saturated: at or above the frame's saturation level (the full well clips
+  // below the ADC maximum on most sensors; Frame::SaturationDn()).
+  const double saturation_dn = frame.SaturationDn();
+  const int width = frame.width();
   Detection& d = *out;
   d.peak_x = std::clamp(static_cast<int>(std::floor(cand.xl)), 0, frame.width() - 1);
   d.peak_y = std::clamp(static_cast<int>(std::floor(cand.yl)), 0, frame.height() - 1);
@@ -545,7 +548,7 @@ bool CandidateDetection(const detector::Frame& frame, const Candidate& cand, con
   double best = -1e30;
   for (int y = std::max(d.peak_y - 2, 0); y <= std::min(d.peak_y + 2, frame.height() - 1); ++y) {
     for (int x = std::max(d.peak_x - 2, 0); x <= std::min(d.peak_x + 2, frame.width() - 1); ++x) {
-      d.saturated = d.saturated || frame.dn.at(x, y) >= max_dn;
+      d.saturated = d.saturated || frame.dn.at(x, y) >= saturation_dn;
       const double v = excess(x, y);
       if (v > best) best = v, bx = x, by = y;
     }

@@ -1,10 +1,12 @@
 // The k·σ detector on synthetic frames, and bad input (issue 5).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
+#include "calib/centroid.h"
 #include "calib/cramer_rao.h"
 #include "calib/detection.h"
 #include "core/errors.h"
@@ -102,6 +104,41 @@ TEST(Detection, SaturatedStarIsFlagged) {
   const DetectionResult r = DetectStars(f, DetectionOptions{});
   ASSERT_EQ(r.stars.size(), 1u);
   EXPECT_TRUE(r.stars[0].saturated);
+}
+
+// A sensor whose full well clips below the ADC maximum (the default camera:
+// 4084 DN of 4095): a star clipped there must be flagged and its clipped
+// pixels kept out of the fit (issue 26), though no pixel reaches 4095.
+TEST(Detection, StarClippedBelowTheAdcMaximumIsFlaggedAndItsClippedPixelsAreNotFitted) {
+  SynthCamera cam = Camera(64);
+  cam.noise = false;
+  const double x = 32.3, y = 31.6;
+  detector::Frame f = testing::MakeFrame(DefaultPsf(), cam, {{x, y, testing::DefaultStarElectrons(-1.0)}}, 4, 0);
+  const uint16_t clip_dn = 4084;
+  int clipped = 0;
+  for (uint16_t& v : f.dn.data) clipped += v >= clip_dn, v = std::min(v, clip_dn);
+  ASSERT_GE(clipped, 4) << "the test star must saturate";
+  f.meta.saturation_dn = clip_dn - 5.0;  // the lowest level of a full-well pixel, as DetectorModel writes it
+  const DetectionResult r = DetectStars(f, DetectionOptions{});
+  ASSERT_EQ(r.stars.size(), 1u);
+  EXPECT_TRUE(r.stars[0].saturated);
+  const Stamp st = ExtractStamp(f, r.stars[0].peak_x, r.stars[0].peak_y, StampOptions{});
+  EXPECT_TRUE(st.saturated);
+  int flagged = 0;
+  for (const StampPixel& p : st.pixels) {
+    flagged += p.saturated;
+    if (p.signal_e * cam.gain_dn_per_e + cam.black_level_dn >= clip_dn - 0.5) EXPECT_TRUE(p.saturated);
+  }
+  EXPECT_GE(flagged, clipped);
+  // Noise-free and the Gaussian model exact: fitted on the unclipped wings
+  // alone the position is recovered; the clipped plateau would pull it.
+  CentroidOptions co;
+  co.method = CentroidMethod::kGaussMl;
+  co.psf_sigma_px = testing::DefaultPsfShape()[1].sigma_x_px;
+  const CentroidEstimate c = EstimateCentroid(st, co);
+  ASSERT_TRUE(c.ok) << c.message;
+  EXPECT_NEAR(c.x_px, x, 0.01);
+  EXPECT_NEAR(c.y_px, y, 0.01);
 }
 
 // Detections within r_px of (x, y).
