@@ -46,6 +46,19 @@ def read_truth(path):
     return out
 
 
+def solve_field(fits_path, work_dir, cpulimit_s=300, extra_args=(), check=True):
+    """astrometry.net's solve-field on one FITS (its stars from Source
+    Extractor), output in work_dir; returns the .wcs path, or None when it
+    did not solve."""
+    os.makedirs(work_dir, exist_ok=True)
+    subprocess.run(["solve-field", "--overwrite", "--no-plots", "--cpulimit", str(cpulimit_s),
+                    "--use-source-extractor", "--source-extractor-path", shutil.which("source-extractor"),
+                    *extra_args, "--dir", work_dir, "--new-fits", "none", fits_path],
+                   check=check, stdout=subprocess.DEVNULL, stderr=None if check else subprocess.DEVNULL)
+    wcs_path = os.path.join(work_dir, os.path.basename(fits_path).replace(".fits", ".wcs"))
+    return wcs_path if os.path.exists(wcs_path) else None
+
+
 def report(name, ok, lines):
     for line in lines:
         print(f"{name}: {line}")

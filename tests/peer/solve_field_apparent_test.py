@@ -21,7 +21,6 @@ the truth's pixel positions to catalog places shows the same: polynomial order
 import json
 import os
 import shutil
-import subprocess
 import sys
 
 import peer_common as pc
@@ -46,14 +45,8 @@ def main():
     try:
         fits_path = os.path.join(out, "frame_0000.fits")
         truth = json.load(open(os.path.join(out, "frame_0000_truth.json")))
-        solve_dir = os.path.join(out, "solve")
-        os.makedirs(solve_dir)
-        subprocess.run(["solve-field", "--overwrite", "--no-plots", "--cpulimit", "300",
-                        "--use-source-extractor", "--source-extractor-path", shutil.which("source-extractor"),
-                        "--tweak-order", "3", "--dir", solve_dir, "--new-fits", "none", fits_path],
-                       check=True, stdout=subprocess.DEVNULL)
-        wcs_path = os.path.join(solve_dir, "frame_0000.wcs")
-        if not os.path.exists(wcs_path):
+        wcs_path = pc.solve_field(fits_path, os.path.join(out, "solve"), extra_args=("--tweak-order", "3"))
+        if not wcs_path:
             return pc.report("solve_field_apparent", False, ["astrometry.net did not solve the frame"])
         wcs = WCS(fits.getheader(wcs_path))
         cx, cy = truth["camera"]["principal_point_px"]

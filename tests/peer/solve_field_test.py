@@ -13,7 +13,6 @@ starsim x_px + 0.5) and compared with the truth JSON's boresight.
 import json
 import os
 import shutil
-import subprocess
 import sys
 
 import peer_common as pc
@@ -32,14 +31,8 @@ def main():
     try:
         fits_path = os.path.join(out, "frame_0000.fits")
         truth = json.load(open(os.path.join(out, "frame_0000_truth.json")))
-        solve_dir = os.path.join(out, "solve")
-        os.makedirs(solve_dir)
-        subprocess.run(["solve-field", "--overwrite", "--no-plots", "--cpulimit", "300",
-                        "--use-source-extractor", "--source-extractor-path", shutil.which("source-extractor"),
-                        "--dir", solve_dir, "--new-fits", "none", fits_path],
-                       check=True, stdout=subprocess.DEVNULL)
-        wcs_path = os.path.join(solve_dir, "frame_0000.wcs")
-        if not os.path.exists(wcs_path):
+        wcs_path = pc.solve_field(fits_path, os.path.join(out, "solve"))
+        if not wcs_path:
             return pc.report("solve_field", False, ["astrometry.net did not solve the frame"])
         wcs = WCS(fits.getheader(wcs_path))
         cx, cy = truth["camera"]["principal_point_px"]

@@ -57,14 +57,10 @@ def astrometry_net(fits_path, work, cx, cy):
     from astropy.io import fits
     from astropy.wcs import WCS
     import astropy.units as u
-    os.makedirs(work, exist_ok=True)
     t0 = time.time()
-    subprocess.run(["solve-field", "--overwrite", "--no-plots", "--cpulimit", CPULIMIT, "--use-source-extractor",
-                    "--source-extractor-path", shutil.which("source-extractor"), "--dir", work, "--new-fits", "none",
-                    fits_path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wcs_path = pc.solve_field(fits_path, work, CPULIMIT, check=False)
     dt = time.time() - t0
-    wcs_path = os.path.join(work, os.path.basename(fits_path).replace(".fits", ".wcs"))
-    if not os.path.exists(wcs_path):
+    if not wcs_path:
         return None, dt
     wcs = WCS(fits.getheader(wcs_path))
     (ra, dec), (ra2, dec2) = wcs.all_pix2world([[cx + 0.5, cy + 0.5], [cx + 0.5, cy + 50.5]], 1)
